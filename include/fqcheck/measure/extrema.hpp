@@ -1,0 +1,72 @@
+#pragma once
+// Extremum finder: alternating peaks and valleys of a Signal inside a time window, located
+// between samples by a parabola, with values measured about a reference level.
+//
+// Detection (ripple rule, open point 2 of measurement-methods.md section 3): a hysteresis
+// ("zig-zag") scan. With E = the largest |x - reference| inside the window and
+// h = ripple_fraction * E, a running maximum is accepted as a peak once the signal has
+// fallen h below it, a running minimum as a valley once the signal has risen h above it.
+// Peaks and valleys therefore alternate and every accepted swing between neighbours is at
+// least h: ripples, plateaus with small wiggles and spurious local minima smaller than h are
+// ignored (e.g. the 0.006 deg/s dip of the published Cruise 2 roll rate at 2.8 s). The
+// first extremum also needs a swing of h from the lowest (highest) value before it, so that
+// a signal that merely leaves the window start (noise on a monotonic start) is not a peak.
+// The last running extremum, which no reversal of h has confirmed, is kept (flagged
+// `confirmed = false`) when it is a true sample extremum, i.e. not the last sample of the
+// window; extrema on the first or last sample of the window are never reported (the
+// signal may continue beyond it). Detection may use a centred moving average of
+// +-smoothing_half_width_s (noisy data; default off).
+//
+// Location (open point 3): a parabola through the sample extremum and its two neighbours
+// (uneven spacing allowed), or, when parabola_half_width_s > 0, a least-squares parabola
+// through all raw samples within +-parabola_half_width_s (recommended for noisy data, e.g.
+// about T/12). The vertex is used when the parabola has the right curvature and its vertex
+// lies inside the fitted samples; otherwise the sample itself (refined = false).
+//
+// Clipping: an extremum whose sample value repeats exactly on >= clip_min_samples
+// consecutive samples is flagged `clipped` (a saturated sensor or a flat-topped trace);
+// measurements that use its value answer indeterminate(clipped).
+#include <cstddef>
+#include <limits>
+#include <vector>
+
+#include "fqcheck/measure/preconditions.hpp"
+
+namespace fqcheck::measure {
+
+enum class ExtremumKind { peak, valley };  // local maximum / local minimum
+
+struct Extremum {
+  ExtremumKind kind = ExtremumKind::peak;
+  double time_s = 0.0;
+  double value = 0.0;      // refined value, canonical unit of the signal
+  double deviation = 0.0;  // value - reference
+  std::size_t sample_index = 0;
+  bool refined = false;    // parabolic vertex used
+  bool confirmed = true;   // followed by a reversal of at least h
+  bool clipped = false;
+};
+
+struct ExtremumOptions {
+  double ripple_fraction = 0.03;         // h = ripple_fraction * largest excursion
+  double smoothing_half_width_s = 0.0;   // detection on a moving average (0 = raw samples)
+  double parabola_half_width_s = 0.0;    // 0 = three-point parabola
+  std::size_t clip_min_samples = 3;      // identical consecutive samples at an extremum
+};
+
+struct ExtremaResult {
+  std::vector<Extremum> extrema;   // alternating, in time order
+  double largest_excursion = 0.0;  // E, about the reference, inside the window
+  double hysteresis = 0.0;         // h
+  double window_start_s = std::numeric_limits<double>::quiet_NaN();
+  double window_end_s = std::numeric_limits<double>::quiet_NaN();
+};
+
+// Extrema with from_s < t < to_s (samples strictly inside the window; window clipped to the
+// record). Never throws; an empty or flat window gives no extrema.
+ExtremaResult find_extrema(const Signal& s, double reference, double from_s, double to_s,
+                           const ExtremumOptions& options = {});
+
+const char* extremum_kind_name(ExtremumKind k);  // "peak" / "valley"
+
+}  // namespace fqcheck::measure
