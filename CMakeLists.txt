@@ -21,7 +21,10 @@ find_package(nlohmann_json 3.10 REQUIRED CONFIG)
 
 add_library(fqcheck_warnings INTERFACE)
 target_compile_options(fqcheck_warnings INTERFACE -Wall -Wextra -Wpedantic
-                       $<$<BOOL:${FQCHECK_WERROR}>:-Werror>)
+                       $<$<BOOL:${FQCHECK_WERROR}>:-Werror>
+                       # GCC 12 false positive on std::string concatenation at -O3
+                       # (GCC bug 105329): not a defect of this code.
+                       $<$<CXX_COMPILER_ID:GNU>:-Wno-restrict>)
 
 # One static library per architectural area: src/<area>/*.cpp, public headers in
 # include/fqcheck/<area>/. Areas only see the areas they name as dependencies.
@@ -42,7 +45,7 @@ fqcheck_area(modal    DEPS fqcheck::model Eigen3::Eigen)
 fqcheck_area(sim      DEPS fqcheck::model fqcheck::control Boost::headers Eigen3::Eigen)
 fqcheck_area(measure  DEPS fqcheck::core)
 fqcheck_area(criteria DEPS fqcheck::measure tomlplusplus::tomlplusplus)
-fqcheck_area(io       DEPS fqcheck::sim fqcheck::criteria tomlplusplus::tomlplusplus)
+fqcheck_area(io       DEPS fqcheck::sim fqcheck::measure tomlplusplus::tomlplusplus)
 fqcheck_area(flighttest DEPS fqcheck::measure fqcheck::io)
 fqcheck_area(report   DEPS fqcheck::io fqcheck::flighttest fqcheck::modal fqcheck::measure fqcheck::criteria
                            nlohmann_json::nlohmann_json)

@@ -1,0 +1,758 @@
+#include "fqcheck/io/case_file.hpp"
+
+#include <fmt/format.h>
+
+#include <charconv>
+#include <cmath>
+#include <fstream>
+#include <set>
+#include <sstream>
+#include <toml++/toml.h>
+
+#include "fqcheck/core/units.hpp"
+#include "fqcheck/measure/metrics.hpp"
+
+namespace fqcheck {
+// ---- Parameter expressions -------------------------------------------------------------
+
+namespace {
+struct Factor {
+  bool divide = false;
+  bool is_number = false;
+  double value = 0.0;
+  std::string name;
+};
+
+std::vector<Factor> tokenize_expression(const ParameterExpression& e) {
+  std::vector<Factor> out;
+  std::string_view s = e.text;
+  bool divide = false;
+  bool expect_operand = true;
+  std::size_t i = 0;
+  auto bad = [&](const std::string& why) -> void {
+    throw InputError(e.where, fmt::format("invalid parameter expression '{}': {}", e.text, why));
+  };
+  while (i < s.size()) {
+    const char c = s[i];
+    if (c == ' ' || c == '\t') {
+      ++i;
+      continue;
+    }
+    if (expect_operand) {
+      Factor f;
+      f.divide = divide;
+      if (std::isalpha(static_cast<unsigned char>(c)) || c == '_') {
+        std::size_t j = i;
+        while (j < s.size() && (std::isalnum(static_cast<unsigned char>(s[j])) || s[j] == '_')) ++j;
+        f.name = std::string(s.substr(i, j - i));
+        i = j;
+      } else {
+        double v = 0.0;
+        auto [p, ec] = std::from_chars(s.data() + i, s.data() + s.size(), v);
+        if (ec != std::errc() || p == s.data() + i) bad("expected a number or a parameter name");
+        f.is_number = true;
+        f.value = v;
+        i = static_cast<std::size_t>(p - s.data());
+      }
+      out.push_back(f);
+      expect_operand = false;
+    } else {
+      if (c == '*' || c == '/') {
+        divide = c == '/';
+        expect_operand = true;
+        ++i;
+      } else {
+        bad(fmt::format("unexpected '{}' (only * and / are supported)", c));
+      }
+    }
+  }
+  if (out.empty() || expect_operand) bad("incomplete expression");
+  return out;
+}
+}  // namespace
+
+double ParameterExpression::evaluate(const ParameterSet& p) const {
+  double v = 1.0;
+  for (const auto& f : tokenize_expression(*this)) {
+    double x = f.value;
+    if (!f.is_number) {
+      auto it = p.find(f.name);
+      if (it == p.end()) {
+        std::string known;
+        for (const auto& [k, val] : p) known += (known.empty() ? "" : ", ") + k;
+        throw InputError(where, fmt::format("unknown parameter '{}' in '{}' (parameters: {})",
+                                            f.name, text, known.empty() ? "none" : known));
+      }
+      x = it->second;
+    }
+    if (f.divide) {
+      if (x == 0.0) throw InputError(where, fmt::format("division by zero in '{}'", text));
+      v /= x;
+    } else {
+      v *= x;
+    }
+  }
+  if (!std::isfinite(v)) throw InputError(where, fmt::format("'{}' is not finite", text));
+  return v;
+}
+
+namespace {
+
+class Reader {
+ public:
+  explicit Reader(std::string file) : file_(std::move(file)) {}
+
+  SourceLocation at(const toml::node& n, std::string key) const {
+    const auto& s = n.source();
+    return {file_, static_cast<long>(s.begin.line), static_cast<long>(s.begin.column),
+            std::move(key)};
+  }
+  [[noreturn]] void fail(const toml::node& n, const std::string& key,
+                         const std::string& msg) const {
+    throw InputError(at(n, key), msg);
+  }
+
+  // Rejects keys not in `allowed`.
+  void check_keys(const toml::table& t, const std::string& ctx,
+                  std::initializer_list<std::string_view> allowed) const {
+    for (const auto& [k, v] : t) {
+      bool ok = false;
+      for (auto a : allowed) ok = ok || (k.str() == a);
+      if (!ok) {
+        std::string list;
+        for (auto a : allowed) list += (list.empty() ? "" : ", ") + std::string(a);
+        const auto& s = k.source();
+        throw InputError({file_, static_cast<long>(s.begin.line),
+                          static_cast<long>(s.begin.column), join(ctx, std::string(k.str()))},
+                         fmt::format("unknown key (expected one of: {})", list));
+      }
+    }
+  }
+
+  static std::string join(const std::string& ctx, const std::string& key) {
+    return ctx.empty() ? key : ctx + "." + key;
+  }
+
+  const toml::node& require(const toml::table& t, std::string_view key,
+                            const std::string& ctx) const {
+    const toml::node* n = t.get(key);
+    if (!n) fail(t, join(ctx, std::string(key)), "missing required key");
+    return *n;
+  }
+
+  double number(const toml::node& n, const std::string& key) const {
+    double v = 0.0;
+    if (auto i = n.as_integer()) {
+      v = static_cast<double>(i->get());
+    } else if (auto f = n.as_floating_point()) {
+      v = f->get();
+    } else {
+      fail(n, key, fmt::format("expected a number, got {}", type_name(n)));
+    }
+    if (!std::isfinite(v)) fail(n, key, "expected a finite number (NaN and inf are not allowed)");
+    return v;
+  }
+  double require_number(const toml::table& t, std::string_view key, const std::string& ctx) const {
+    return number(require(t, key, ctx), join(ctx, std::string(key)));
+  }
+  double optional_number(const toml::table& t, std::string_view key, const std::string& ctx,
+                         double fallback) const {
+    const toml::node* n = t.get(key);
+    return n ? number(*n, join(ctx, std::string(key))) : fallback;
+  }
+  double require_positive(const toml::table& t, std::string_view key,
+                          const std::string& ctx) const {
+    const double v = require_number(t, key, ctx);
+    if (!(v > 0.0)) fail(*t.get(key), join(ctx, std::string(key)), fmt::format("must be positive, got {}", v));
+    return v;
+  }
+  std::string string(const toml::node& n, const std::string& key) const {
+    if (auto s = n.as_string()) return s->get();
+    fail(n, key, fmt::format("expected a string, got {}", type_name(n)));
+  }
+  std::string require_string(const toml::table& t, std::string_view key,
+                             const std::string& ctx) const {
+    return string(require(t, key, ctx), join(ctx, std::string(key)));
+  }
+  std::string optional_string(const toml::table& t, std::string_view key, const std::string& ctx,
+                              std::string fallback = {}) const {
+    const toml::node* n = t.get(key);
+    return n ? string(*n, join(ctx, std::string(key))) : fallback;
+  }
+  bool optional_bool(const toml::table& t, std::string_view key, const std::string& ctx,
+                     bool fallback) const {
+    const toml::node* n = t.get(key);
+    if (!n) return fallback;
+    if (auto b = n->as_boolean()) return b->get();
+    fail(*n, join(ctx, std::string(key)), fmt::format("expected true or false, got {}", type_name(*n)));
+  }
+  const toml::table& table(const toml::node& n, const std::string& key) const {
+    if (auto t = n.as_table()) return *t;
+    fail(n, key, fmt::format("expected a table, got {}", type_name(n)));
+  }
+  const toml::array& array(const toml::node& n, const std::string& key) const {
+    if (auto a = n.as_array()) return *a;
+    fail(n, key, fmt::format("expected an array, got {}", type_name(n)));
+  }
+  ParameterExpression expression(const toml::node& n, const std::string& key) const {
+    ParameterExpression e;
+    e.where = at(n, key);
+    if (n.is_number()) {
+      e.text = fmt::format("{}", number(n, key));
+    } else if (auto s = n.as_string()) {
+      e.text = s->get();
+      // Syntax check now (names are resolved per condition).
+      (void)tokenize_expression(e);
+    } else {
+      fail(n, key, fmt::format("expected a number or a parameter expression, got {}", type_name(n)));
+    }
+    return e;
+  }
+
+  static std::string type_name(const toml::node& n) {
+    switch (n.type()) {
+      case toml::node_type::string: return "a string";
+      case toml::node_type::integer: return "an integer";
+      case toml::node_type::floating_point: return "a number";
+      case toml::node_type::boolean: return "a boolean";
+      case toml::node_type::table: return "a table";
+      case toml::node_type::array: return "an array";
+      default: return "a date/time";
+    }
+  }
+
+  const std::string& file() const { return file_; }
+
+ private:
+  std::string file_;
+};
+
+}  // namespace
+
+namespace {
+
+constexpr std::array<std::string_view, 6> kVarNames{"beta", "betadot", "p", "r", "da", "dr"};
+
+DerivativeTriple read_derivatives(const Reader& rd, const toml::table& t, const std::string& ctx,
+                                  bool non_dimensional, double unit_factor) {
+  DerivativeTriple d;
+  std::vector<std::string_view> allowed{"form", "unit", "primed", "axes", "source"};
+  std::vector<std::string> keys;
+  for (char axis : {'Y', 'l', 'n'}) {
+    for (auto v : kVarNames) {
+      std::string key = non_dimensional ? fmt::format("C_{}_{}", axis, v)
+                                        : fmt::format("{}_{}", axis == 'Y'   ? 'Y'
+                                                                   : axis == 'l' ? 'L'
+                                                                                 : 'N',
+                                                      v);
+      keys.push_back(key);
+    }
+  }
+  // Unknown-key check with the generated names.
+  for (const auto& [k, val] : t) {
+    bool ok = std::find(allowed.begin(), allowed.end(), k.str()) != allowed.end() ||
+              std::find(keys.begin(), keys.end(), k.str()) != keys.end();
+    if (!ok) {
+      const auto& src = k.source();
+      throw InputError(
+          {rd.file(), static_cast<long>(src.begin.line), static_cast<long>(src.begin.column),
+           Reader::join(ctx, std::string(k.str()))},
+          fmt::format("unknown derivative or key (expected {} names such as {}, or form, unit, "
+                      "primed, axes, source)",
+                      non_dimensional ? "non-dimensional" : "dimensional", keys.front()));
+    }
+  }
+  std::size_t idx = 0;
+  for (int axis = 0; axis < 3; ++axis) {
+    for (std::size_t v = 0; v < kVarNames.size(); ++v, ++idx) {
+      const auto& key = keys[idx];
+      double value = 0.0;
+      if (kVarNames[v] == "betadot") {
+        value = rd.optional_number(t, key, ctx, 0.0);  // often absent: zero
+      } else {
+        value = rd.require_number(t, key, ctx);
+      }
+      value *= unit_factor;
+      (axis == 0 ? d.Y : axis == 1 ? d.L : d.N)[v] = value;
+    }
+  }
+  return d;
+}
+
+ConditionSpec read_condition(const Reader& rd, const toml::table& t, std::size_t index) {
+  const std::string ctx = fmt::format("condition[{}]", index);
+  rd.check_keys(t, ctx,
+                {"id", "name", "category", "true_airspeed_ft_s", "altitude_ft",
+                 "flight_path_angle_deg", "trim_alpha_deg", "gravity_ft_s2", "mach", "mass",
+                 "derivatives", "parameters", "source", "note"});
+  ConditionSpec c;
+  c.where = rd.at(t, ctx);
+  auto& fc = c.condition;
+  fc.id = rd.require_string(t, "id", ctx);
+  const std::string cctx = "condition." + fc.id;
+  fc.name = rd.optional_string(t, "name", cctx, fc.id);
+  const std::string cat = rd.require_string(t, "category", cctx);
+  if (auto k = parse_category(cat)) {
+    fc.category = *k;
+  } else {
+    rd.fail(*t.get("category"), cctx + ".category",
+            fmt::format("unknown Flight Phase Category '{}' (expected A, B or C)", cat));
+  }
+  fc.true_airspeed_ft_s = rd.require_positive(t, "true_airspeed_ft_s", cctx);
+  fc.altitude_ft = rd.optional_number(t, "altitude_ft", cctx, 0.0);
+  fc.flight_path_angle_deg = rd.optional_number(t, "flight_path_angle_deg", cctx, 0.0);
+  fc.trim_alpha_deg = rd.optional_number(t, "trim_alpha_deg", cctx, 0.0);
+  fc.gravity_ft_s2 = rd.optional_number(t, "gravity_ft_s2", cctx, 32.17);
+  if (!(fc.gravity_ft_s2 > 0.0)) rd.fail(*t.get("gravity_ft_s2"), cctx + ".gravity_ft_s2", "must be positive");
+
+  if (const auto* mn = t.get("mass")) {
+    const std::string mctx = cctx + ".mass";
+    const auto& m = rd.table(*mn, mctx);
+    rd.check_keys(m, mctx,
+                  {"density_slug_ft3", "wing_area_ft2", "span_ft", "weight_lb",
+                   "ixx_body_slug_ft2", "izz_body_slug_ft2", "ixz_body_slug_ft2", "source"});
+    MassProperties mp;
+    mp.density_slug_ft3 = rd.require_positive(m, "density_slug_ft3", mctx);
+    mp.wing_area_ft2 = rd.require_positive(m, "wing_area_ft2", mctx);
+    mp.span_ft = rd.require_positive(m, "span_ft", mctx);
+    mp.weight_lb = rd.require_positive(m, "weight_lb", mctx);
+    mp.body_axes.ix_slug_ft2 = rd.require_positive(m, "ixx_body_slug_ft2", mctx);
+    mp.body_axes.iz_slug_ft2 = rd.require_positive(m, "izz_body_slug_ft2", mctx);
+    mp.body_axes.ixz_slug_ft2 = rd.optional_number(m, "ixz_body_slug_ft2", mctx, 0.0);
+    c.mass = mp;
+    c.stability_inertias =
+        stability_axis_inertias(mp.body_axes, fc.trim_alpha_deg / deg_per_rad);
+    if (!(c.stability_inertias->ix_slug_ft2 > 0.0 && c.stability_inertias->iz_slug_ft2 > 0.0 &&
+          c.stability_inertias->ix_slug_ft2 * c.stability_inertias->iz_slug_ft2 >
+              c.stability_inertias->ixz_slug_ft2 * c.stability_inertias->ixz_slug_ft2)) {
+      rd.fail(m, mctx, "inertias are not physically consistent (need Ix Iz > Ixz^2)");
+    }
+  }
+
+  const std::string dctx = cctx + ".derivatives";
+  const auto& d = rd.table(rd.require(t, "derivatives", cctx), dctx);
+  const std::string form = rd.require_string(d, "form", dctx);
+  const std::string unit = rd.require_string(d, "unit", dctx);
+  double factor = 1.0;
+  if (unit == "per_deg") {
+    factor = deg_per_rad;
+  } else if (unit != "per_rad") {
+    rd.fail(*d.get("unit"), dctx + ".unit",
+            fmt::format("unknown derivative unit '{}' (expected per_deg or per_rad)", unit));
+  }
+  if (form == "non_dimensional") {
+    if (!c.mass) rd.fail(t, cctx + ".mass", "non-dimensional derivatives need a [mass] table");
+    if (d.get("primed") || d.get("axes")) {
+      rd.fail(d, dctx, "non-dimensional derivatives are stability-axis; 'primed'/'axes' do not apply");
+    }
+    NonDimensionalDerivatives nd;
+    static_cast<DerivativeTriple&>(nd) = read_derivatives(rd, d, dctx, true, factor);
+    const auto dim = dimensionalise(nd, *c.mass, *c.stability_inertias, fc.true_airspeed_ft_s,
+                                    fc.gravity_ft_s2);
+    fc.derivatives = prime(dim, *c.stability_inertias);
+    fc.axes = DerivativeAxes::stability;
+    c.derivative_form = fmt::format("non-dimensional {}, stability axes", unit);
+  } else if (form == "dimensional") {
+    const bool primed = rd.optional_bool(d, "primed", dctx, true);
+    const std::string axes = rd.optional_string(d, "axes", dctx, "stability");
+    if (axes == "stability") {
+      fc.axes = DerivativeAxes::stability;
+    } else if (axes == "body") {
+      fc.axes = DerivativeAxes::body;
+    } else {
+      rd.fail(*d.get("axes"), dctx + ".axes",
+              fmt::format("unknown axes '{}' (expected stability or body)", axes));
+    }
+    DimensionalDerivatives dim;
+    static_cast<DerivativeTriple&>(dim) = read_derivatives(rd, d, dctx, false, factor);
+    if (primed) {
+      static_cast<DerivativeTriple&>(fc.derivatives) = dim;
+    } else {
+      if (!c.mass) {
+        rd.fail(d, dctx, "unprimed derivatives need the inertias of a [mass] table to prime them");
+      }
+      const Inertias in = fc.axes == DerivativeAxes::body ? c.mass->body_axes
+                                                          : *c.stability_inertias;
+      fc.derivatives = prime(dim, in);
+    }
+    c.derivative_form = fmt::format("dimensional {}, {}, {} axes", unit,
+                                    primed ? "primed" : "unprimed", axes);
+  } else {
+    rd.fail(*d.get("form"), dctx + ".form",
+            fmt::format("unknown derivative form '{}' (expected non_dimensional or dimensional)",
+                        form));
+  }
+
+  if (const auto* pn = t.get("parameters")) {
+    const std::string pctx = cctx + ".parameters";
+    for (const auto& [k, v] : rd.table(*pn, pctx)) {
+      c.parameters[std::string(k.str())] = rd.number(v, pctx + "." + std::string(k.str()));
+    }
+  }
+  return c;
+}
+
+std::vector<std::complex<double>> read_roots(const Reader& rd, const toml::node& n,
+                                             const std::string& key) {
+  std::vector<std::complex<double>> out;
+  const auto& a = rd.array(n, key);
+  for (std::size_t i = 0; i < a.size(); ++i) {
+    const auto& e = *a.get(i);
+    const std::string k = fmt::format("{}[{}]", key, i);
+    if (e.is_array()) {
+      const auto& pair = *e.as_array();
+      if (pair.size() != 2) rd.fail(e, k, "a complex root is written [real, imaginary]");
+      const double re = rd.number(*pair.get(0), k), im = rd.number(*pair.get(1), k);
+      if (im == 0.0) {
+        out.emplace_back(re, 0.0);
+      } else {
+        out.emplace_back(re, im);  // the conjugate is added automatically
+        out.emplace_back(re, -im);
+      }
+    } else {
+      out.emplace_back(rd.number(e, k), 0.0);
+    }
+  }
+  return out;
+}
+
+std::vector<double> read_polynomial(const Reader& rd, const toml::node& n, const std::string& key) {
+  std::vector<double> out;
+  const auto& a = rd.array(n, key);
+  if (a.empty()) rd.fail(n, key, "a polynomial needs at least one coefficient");
+  for (std::size_t i = 0; i < a.size(); ++i) out.push_back(rd.number(*a.get(i), fmt::format("{}[{}]", key, i)));
+  return out;
+}
+
+std::vector<SignalRef> read_inputs(const Reader& rd, const toml::table& b, const std::string& ctx) {
+  std::vector<SignalRef> refs;
+  auto one = [&](const toml::node& n, const std::string& key) {
+    std::string s = rd.string(n, key);
+    SignalRef r;
+    if (!s.empty() && (s[0] == '+' || s[0] == '-')) {
+      r.sign = s[0] == '-' ? -1.0 : 1.0;
+      s.erase(0, 1);
+    }
+    while (!s.empty() && s.front() == ' ') s.erase(0, 1);
+    if (s.empty()) rd.fail(n, key, "empty signal name");
+    r.name = s;
+    refs.push_back(r);
+  };
+  const toml::node* in = b.get("input");
+  const toml::node* ins = b.get("inputs");
+  if (in && ins) rd.fail(*ins, ctx + ".inputs", "give either 'input' or 'inputs', not both");
+  if (in) {
+    one(*in, ctx + ".input");
+  } else if (ins) {
+    const auto& a = rd.array(*ins, ctx + ".inputs");
+    for (std::size_t i = 0; i < a.size(); ++i) one(*a.get(i), fmt::format("{}.inputs[{}]", ctx, i));
+  } else {
+    rd.fail(b, ctx + ".input", "missing required key 'input' (or 'inputs')");
+  }
+  return refs;
+}
+
+BlockSpec read_block(const Reader& rd, const toml::table& b, const std::string& cfg_ctx,
+                     std::size_t index) {
+  BlockSpec s;
+  const std::string ictx = fmt::format("{}.block[{}]", cfg_ctx, index);
+  s.id = rd.require_string(b, "id", ictx);
+  const std::string ctx = cfg_ctx + ".block." + s.id;
+  s.where = rd.at(b, ctx);
+  const std::string type = rd.require_string(b, "type", ctx);
+  s.output_unit = rd.optional_string(b, "output_unit", ctx, "1");
+  if (!lookup_unit(s.output_unit)) {
+    rd.fail(*b.get("output_unit"), ctx + ".output_unit", fmt::format("unknown unit '{}'", s.output_unit));
+  }
+  s.inputs = read_inputs(rd, b, ctx);
+  if (type == "transfer_function") {
+    s.type = BlockType::transfer_function;
+    rd.check_keys(b, ctx,
+                  {"id", "type", "input", "inputs", "numerator", "denominator", "gain", "zeros",
+                   "poles", "output_unit", "note", "source"});
+    const bool poly = b.get("numerator") || b.get("denominator");
+    const bool zpk = b.get("zeros") || b.get("poles");
+    if (poly && zpk) rd.fail(b, ctx, "give numerator/denominator or gain/zeros/poles, not both");
+    if (poly) {
+      if (b.get("gain")) rd.fail(*b.get("gain"), ctx + ".gain", "'gain' goes with zeros/poles; scale the numerator instead");
+      s.transfer_function.numerator = read_polynomial(rd, rd.require(b, "numerator", ctx), ctx + ".numerator");
+      s.transfer_function.denominator = read_polynomial(rd, rd.require(b, "denominator", ctx), ctx + ".denominator");
+    } else {
+      const double gain = rd.require_number(b, "gain", ctx);
+      std::vector<std::complex<double>> zeros, poles;
+      if (const auto* z = b.get("zeros")) zeros = read_roots(rd, *z, ctx + ".zeros");
+      poles = read_roots(rd, rd.require(b, "poles", ctx), ctx + ".poles");
+      s.transfer_function = TransferFunction::from_gain_zeros_poles(gain, zeros, poles);
+    }
+    try {
+      (void)realize(s.transfer_function);
+    } catch (const std::invalid_argument& e) {
+      rd.fail(b, ctx, e.what());
+    }
+  } else if (type == "gain") {
+    s.type = BlockType::gain;
+    rd.check_keys(b, ctx, {"id", "type", "input", "gain", "output_unit", "note", "source"});
+    s.gain = rd.expression(rd.require(b, "gain", ctx), ctx + ".gain");
+  } else if (type == "sum") {
+    s.type = BlockType::sum;
+    rd.check_keys(b, ctx, {"id", "type", "inputs", "input", "output_unit", "note", "source"});
+  } else if (type == "saturation") {
+    s.type = BlockType::saturation;
+    rd.check_keys(b, ctx, {"id", "type", "input", "limit_deg", "output_unit", "note", "source"});
+    s.limit_deg = rd.expression(rd.require(b, "limit_deg", ctx), ctx + ".limit_deg");
+    s.output_unit = "rad";
+  } else {
+    rd.fail(*b.get("type"), ctx + ".type",
+            fmt::format("unknown block type '{}' (expected transfer_function, gain, sum or "
+                        "saturation)",
+                        type));
+  }
+  if (s.type != BlockType::sum && s.inputs.size() != 1) {
+    rd.fail(b, ctx, "this block takes exactly one input (use a sum block to combine signals)");
+  }
+  return s;
+}
+
+ConfigurationSpec read_configuration(const Reader& rd, const toml::table& t, std::size_t index) {
+  const std::string ictx = fmt::format("configuration[{}]", index);
+  rd.check_keys(t, ictx,
+                {"id", "name", "description", "block", "rudder_output", "aileron_output",
+                 "accelerometer_station_ft", "accelerometer_side_force_only", "parameters",
+                 "note", "source"});
+  ConfigurationSpec c;
+  c.where = rd.at(t, ictx);
+  c.id = rd.require_string(t, "id", ictx);
+  const std::string ctx = "configuration." + c.id;
+  c.name = rd.optional_string(t, "name", ctx, c.id);
+  c.description = rd.optional_string(t, "description", ctx);
+  c.rudder_output = rd.optional_string(t, "rudder_output", ctx);
+  c.aileron_output = rd.optional_string(t, "aileron_output", ctx);
+  if (const auto* n = t.get("accelerometer_station_ft")) {
+    c.accelerometer_station_ft = rd.expression(*n, ctx + ".accelerometer_station_ft");
+  } else {
+    c.accelerometer_station_ft = {"0", c.where};
+  }
+  c.accelerometer_side_force_only = rd.optional_bool(t, "accelerometer_side_force_only", ctx, false);
+  if (const auto* pn = t.get("parameters")) {
+    for (const auto& [k, v] : rd.table(*pn, ctx + ".parameters")) {
+      c.default_parameters[std::string(k.str())] =
+          rd.number(v, ctx + ".parameters." + std::string(k.str()));
+    }
+  }
+  if (const auto* bn = t.get("block")) {
+    const auto& a = rd.array(*bn, ctx + ".block");
+    std::set<std::string> ids;
+    for (std::size_t i = 0; i < a.size(); ++i) {
+      const auto& b = rd.table(*a.get(i), fmt::format("{}.block[{}]", ctx, i));
+      c.blocks.push_back(read_block(rd, b, ctx, i));
+      if (!ids.insert(c.blocks.back().id).second) {
+        rd.fail(b, ctx + ".block." + c.blocks.back().id, "duplicate block id");
+      }
+    }
+  }
+  for (const auto* out : {&c.rudder_output, &c.aileron_output}) {
+    if (out->empty()) continue;
+    bool found = false;
+    for (const auto& b : c.blocks) found = found || b.id == *out;
+    if (!found) {
+      const char* key = out == &c.rudder_output ? "rudder_output" : "aileron_output";
+      rd.fail(*t.get(key), ctx + "." + key, fmt::format("'{}' is not a block of this configuration", *out));
+    }
+  }
+  if (!c.blocks.empty() && c.rudder_output.empty() && c.aileron_output.empty()) {
+    rd.fail(t, ctx, "blocks are declared but neither rudder_output nor aileron_output is set");
+  }
+  return c;
+}
+
+PublishedValues read_published(const Reader& rd, const toml::table& t, std::size_t index) {
+  const std::string ctx = fmt::format("published[{}]", index);
+  rd.check_keys(t, ctx, {"condition", "configuration", "maneuver", "source", "values", "note"});
+  PublishedValues p;
+  p.condition = rd.require_string(t, "condition", ctx);
+  p.configuration = rd.require_string(t, "configuration", ctx);
+  p.maneuver = rd.optional_string(t, "maneuver", ctx);
+  p.source = rd.optional_string(t, "source", ctx);
+  const auto& v = rd.table(rd.require(t, "values", ctx), ctx + ".values");
+  for (const auto& [k, val] : v) {
+    const std::string key(k.str());
+    if (!measure::find_metric(key)) {
+      const auto& src = k.source();
+      throw InputError({rd.file(), static_cast<long>(src.begin.line),
+                        static_cast<long>(src.begin.column), ctx + ".values." + key},
+                       "unknown metric id (see measure/metrics.hpp)");
+    }
+    p.values[key] = rd.number(val, ctx + ".values." + key);
+  }
+  return p;
+}
+
+CaseFile parse_table(const toml::table& root, const std::string& name) {
+  Reader rd(name);
+  rd.check_keys(root, "",
+                {"format", "aircraft", "condition", "configuration", "published", "test_plan",
+                 "note", "source"});
+  CaseFile c;
+  c.path = name;
+  if (const auto* f = root.get("format")) {
+    const std::string fmt_ = rd.string(*f, "format");
+    if (fmt_ != "fqcheck-case/1") {
+      rd.fail(*f, "format", fmt::format("unsupported case format '{}' (expected fqcheck-case/1)", fmt_));
+    }
+  }
+  const auto& ac = rd.table(rd.require(root, "aircraft", ""), "aircraft");
+  rd.check_keys(ac, "aircraft", {"name", "class", "description", "source"});
+  c.aircraft_name = rd.require_string(ac, "name", "aircraft");
+  const std::string cls = rd.require_string(ac, "class", "aircraft");
+  if (auto k = parse_aircraft_class(cls)) {
+    c.aircraft_class = *k;
+  } else {
+    rd.fail(*ac.get("class"), "aircraft.class",
+            fmt::format("unknown aircraft Class '{}' (expected I, II-L, II-C, III or IV)", cls));
+  }
+  c.description = rd.optional_string(ac, "description", "aircraft");
+
+  const auto& conds = rd.array(rd.require(root, "condition", ""), "condition");
+  if (conds.empty()) rd.fail(conds, "condition", "at least one flight condition is needed");
+  std::set<std::string> ids;
+  for (std::size_t i = 0; i < conds.size(); ++i) {
+    const auto& t = rd.table(*conds.get(i), fmt::format("condition[{}]", i));
+    c.conditions.push_back(read_condition(rd, t, i));
+    if (!ids.insert(c.conditions.back().condition.id).second) {
+      rd.fail(t, "condition." + c.conditions.back().condition.id, "duplicate condition id");
+    }
+  }
+  ids.clear();
+  if (const auto* cn = root.get("configuration")) {
+    const auto& cfgs = rd.array(*cn, "configuration");
+    for (std::size_t i = 0; i < cfgs.size(); ++i) {
+      const auto& t = rd.table(*cfgs.get(i), fmt::format("configuration[{}]", i));
+      c.configurations.push_back(read_configuration(rd, t, i));
+      if (!ids.insert(c.configurations.back().id).second) {
+        rd.fail(t, "configuration." + c.configurations.back().id, "duplicate configuration id");
+      }
+    }
+  }
+  if (c.configurations.empty()) {
+    ConfigurationSpec basic;
+    basic.id = "basic";
+    basic.name = "basic airframe";
+    basic.accelerometer_station_ft = {"0", {name, 0, 0, "configuration"}};
+    c.configurations.push_back(basic);
+  }
+  if (const auto* pn = root.get("published")) {
+    const auto& a = rd.array(*pn, "published");
+    for (std::size_t i = 0; i < a.size(); ++i) {
+      c.published.push_back(read_published(rd, rd.table(*a.get(i), fmt::format("published[{}]", i)), i));
+      const auto& p = c.published.back();
+      (void)c.condition(p.condition);
+      (void)c.configuration(p.configuration);
+    }
+  }
+  // Resolve every configuration for every condition now, so that unknown parameters, bad
+  // signals and algebraic loops are reported at load time.
+  for (const auto& cond : c.conditions) {
+    for (const auto& cfg : c.configurations) {
+      (void)build_system(c, cond.condition.id, cfg.id);
+    }
+  }
+  return c;
+}
+
+}  // namespace
+
+const ConditionSpec& CaseFile::condition(std::string_view id) const {
+  for (const auto& c : conditions) {
+    if (c.condition.id == id) return c;
+  }
+  std::string ids;
+  for (const auto& c : conditions) ids += (ids.empty() ? "" : ", ") + c.condition.id;
+  throw InputError({path, 0, 0, "condition"},
+                   fmt::format("no flight condition '{}' (conditions: {})", id, ids));
+}
+
+const ConfigurationSpec& CaseFile::configuration(std::string_view id) const {
+  for (const auto& c : configurations) {
+    if (c.id == id) return c;
+  }
+  std::string ids;
+  for (const auto& c : configurations) ids += (ids.empty() ? "" : ", ") + c.id;
+  throw InputError({path, 0, 0, "configuration"},
+                   fmt::format("no configuration '{}' (configurations: {})", id, ids));
+}
+
+CaseFile parse_case(std::string_view text, const std::string& source_name) {
+  toml::table root;
+  try {
+    root = toml::parse(text, source_name);
+  } catch (const toml::parse_error& e) {
+    const auto& s = e.source();
+    throw InputError({source_name, static_cast<long>(s.begin.line),
+                      static_cast<long>(s.begin.column), ""},
+                     fmt::format("TOML syntax error: {}", e.description()));
+  }
+  return parse_table(root, source_name);
+}
+
+CaseFile load_case(const std::filesystem::path& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw InputError({path.string(), 0, 0, ""}, "cannot open case file");
+  std::ostringstream ss;
+  ss << in.rdbuf();
+  return parse_case(ss.str(), path.string());
+}
+
+ParameterSet effective_parameters(const ConditionSpec& condition, const ConfigurationSpec& config,
+                                  const ParameterSet& overrides) {
+  ParameterSet p = config.default_parameters;
+  for (const auto& [k, v] : condition.parameters) p[k] = v;
+  for (const auto& [k, v] : overrides) p[k] = v;
+  return p;
+}
+
+BlockDiagram resolve_diagram(const ConfigurationSpec& config, const ParameterSet& parameters) {
+  BlockDiagram d;
+  d.rudder_output = config.rudder_output;
+  d.aileron_output = config.aileron_output;
+  for (const auto& s : config.blocks) {
+    Block b;
+    b.id = s.id;
+    b.type = s.type;
+    b.inputs = s.inputs;
+    b.transfer_function = s.transfer_function;
+    b.output_unit = s.output_unit;
+    if (s.type == BlockType::gain) b.gain = s.gain.evaluate(parameters);
+    if (s.type == BlockType::saturation) {
+      const double limit = s.limit_deg.evaluate(parameters);
+      if (!(limit > 0.0)) {
+        throw InputError(s.limit_deg.where,
+                         fmt::format("saturation limit must be positive, got {} deg", limit));
+      }
+      b.upper = limit / deg_per_rad;
+      b.lower = -b.upper;
+    }
+    d.blocks.push_back(std::move(b));
+  }
+  return d;
+}
+
+ClosedLoopSystem build_system(const CaseFile& c, std::string_view condition_id,
+                              std::string_view configuration_id, const ParameterSet& overrides) {
+  const auto& cond = c.condition(condition_id);
+  const auto& cfg = c.configuration(configuration_id);
+  const auto params = effective_parameters(cond, cfg, overrides);
+  AccelerometerOptions acc;
+  acc.station_ft = cfg.accelerometer_station_ft.evaluate(params);
+  acc.side_force_only = cfg.accelerometer_side_force_only;
+  const StateSpace airframe = airframe_state_space(cond.condition, acc);
+  const BlockDiagram diagram = resolve_diagram(cfg, params);
+  try {
+    return close_loop(airframe, diagram);
+  } catch (const std::invalid_argument& e) {
+    auto where = cfg.where;
+    where.key = "configuration." + cfg.id;
+    throw InputError(where, fmt::format("condition '{}': {}", cond.condition.id, e.what()));
+  }
+}
+
+}  // namespace fqcheck
