@@ -1,0 +1,224 @@
+#include "fqcheck/io/trace_description.hpp"
+
+#include <catch2/catch.hpp>
+
+#include <cmath>
+#include <fstream>
+#include <sstream>
+
+#include "fqcheck/core/error.hpp"
+#include "fqcheck/core/units.hpp"
+
+using namespace fqcheck;
+using namespace fqcheck::io;
+
+namespace {
+const std::string kData = FQCHECK_TEST_DATA_DIR;
+
+CsvTable table_from(const std::string& text, std::vector<std::string> time_names = {"time", "t"}) {
+  std::istringstream in(text);
+  CsvReadOptions o;
+  o.source_name = "data.csv";
+  o.time_column_names = std::move(time_names);
+  return read_csv(in, o);
+}
+}  // namespace
+
+TEST_CASE("trace description: the documented example maps, converts and flips", "[io][desc]") {
+  const auto d = read_trace_description_file(kData + "/traces/recorder_example.toml");
+  REQUIRE(d.data_file);
+  CHECK(d.aileron_convention == SignConvention::standard);
+  REQUIRE(d.segments.size() == 1);
+  CHECK(d.segments[0].kind == ManeuverKind::rudder_doublet);
+  CHECK(d.segments[0].magnitude_deg == 5.0);
+  CHECK(d.segments[0].where.line == 39);  // the [[segments]] header
+  const Trace t = read_described_trace(d);
+  REQUIRE(t.size() == 3);
+  CHECK(t.time() == std::vector<double>{0.0, 0.1, 0.2});
+  // Units canonical, names canonical, unmapped CABIN_T dropped.
+  CHECK(t.channels().size() == 8);
+  for (const auto& [name, unit] : canonical_channel_units()) {
+    if (t.has(name)) CHECK(t.channel(name).unit == unit);
+  }
+  CHECK_FALSE(t.has("CABIN_T"));
+  const double r2d = 180.0 / 3.14159265358979323846;
+  // Row 2 (t = 0.1 s): expected values computed by hand from the CSV and the description.
+  CHECK(t.values("beta")[1] == Approx(-0.002 * r2d).epsilon(1e-14));  // sign -1, rad -> deg
+  CHECK(t.values("p")[1] == Approx(0.01 * r2d).epsilon(1e-14));
+  CHECK(t.values("r")[1] == 0.1);
+  CHECK(t.values("phi")[2] == Approx(0.1).epsilon(1e-12));            // 0.6 - 0.5 offset
+  CHECK(t.values("ay")[1] == Approx(0.01 * standard_gravity_ft_s2).epsilon(1e-14));
+  CHECK(t.values("delta_a")[1] == 1.0);   // -(0.5 x -2.0): standard aileron flipped
+  CHECK(t.values("delta_a")[2] == 2.0);
+  CHECK(t.values("delta_r")[1] == 1.0);   // rudder never flipped
+  CHECK(t.values("delta_r_sas")[2] == 0.5);
+  CHECK(std::isnan(t.values("beta")[2]));
+  CHECK(t.metadata().at("missing.beta") == "1 values, first at line 6");
+  CHECK(t.metadata().at("condition") == "cruise1");
+  CHECK_THAT(t.metadata().at("map.delta_a"), Catch::Contains("flipped"));
+}
+
+TEST_CASE("trace description: sign conventions per control", "[io][desc]") {
+  const std::string csv = "t_s,A_deg,R_deg\n0,1,1\n1,2,2\n";
+  struct Row {
+    std::string toml;
+    double aileron;
+    double rudder;
+  };
+  const std::vector<Row> rows{
+      {"[channels.delta_a]\ncolumn='A'\n[channels.delta_r]\ncolumn='R'\n", 2.0, 2.0},
+      {"[conventions]\naileron='standard'\n[channels.delta_a]\ncolumn='A'\n"
+       "[channels.delta_r]\ncolumn='R'\n",
+       -2.0, 2.0},
+      {"[conventions]\nrudder='standard'\n[channels.delta_a]\ncolumn='A'\n"
+       "[channels.delta_r]\ncolumn='R'\n",
+       2.0, 2.0},
+      {"[channels.delta_a]\ncolumn='A'\nconvention='standard'\n[channels.delta_r]\ncolumn='R'\n"
+       "sign=-1\n",
+       -2.0, -2.0},
+      {"[conventions]\naileron='standard'\n[channels.delta_a]\ncolumn='A'\nconvention='thesis'\n"
+       "[channels.delta_r]\ncolumn='R'\n",
+       2.0, 2.0},
+  };
+  for (const auto& row : rows) {
+    INFO(row.toml);
+    auto d = parse_trace_description("[time]\ncolumn='t'\n" + row.toml, "d.toml");
+    const auto t = apply_trace_description(table_from(csv), d);
+    CHECK(t.values("delta_a")[1] == row.aileron);
+    CHECK(t.values("delta_r")[1] == row.rudder);
+  }
+}
+
+TEST_CASE("trace description: default description and --map overrides", "[io][desc]") {
+  const std::string csv = "time_s,beta_deg,P,yaw,extra_g\n0,1,0.5,3,0.1\n1,2,1.0,4,0.2\n";
+  auto d = default_trace_description();
+  {
+    const auto t = apply_trace_description(table_from(csv), d);
+    CHECK(t.has("beta"));
+    CHECK(t.has("P"));   // unmapped, kept (no unit: dimensionless)
+    CHECK(t.has("extra"));
+    CHECK_FALSE(t.has("p"));
+  }
+  apply_channel_map_overrides(d, {parse_channel_map_override("p=P:rad/s"),
+                                  parse_channel_map_override("r=yaw:deg_s")});
+  const auto t = apply_trace_description(table_from(csv), d);
+  CHECK(t.values("p")[1] == Approx(180.0 / 3.14159265358979323846).epsilon(1e-14));
+  CHECK(t.values("r")[0] == 3.0);
+  CHECK(t.channel("r").unit == "deg/s");
+  CHECK_FALSE(t.has("P"));
+  // An override is required: a wrong column is an error at the CSV header.
+  apply_channel_map_overrides(d, {parse_channel_map_override("ay=NOPE")});
+  try {
+    (void)apply_trace_description(table_from(csv), d);
+    FAIL("accepted");
+  } catch (const InputError& e) {
+    CHECK(e.where().file == "data.csv");
+    CHECK(e.where().line == 1);
+    CHECK(e.where().key == "--map ay");
+    CHECK_THAT(e.message(), Catch::Contains("'NOPE' not found"));
+  }
+}
+
+TEST_CASE("trace description: --map text parsing", "[io][desc]") {
+  const auto a = parse_channel_map_override("beta=BETA VANE:rad");
+  CHECK(a.channel == "beta");
+  CHECK(a.column == "BETA VANE");
+  CHECK(a.unit == std::optional<std::string>("rad"));
+  const auto b = parse_channel_map_override("time=T");
+  CHECK(b.column == "T");
+  CHECK_FALSE(b.unit);
+  struct Bad {
+    std::string text;
+    long column;
+    std::string message;
+  };
+  const std::vector<Bad> bad{
+      {"beta", 1, "expected NAME=COLUMN"},
+      {"sideslip=B", 1, "unknown channel 'sideslip'"},
+      {"beta=B:furlong", 8, "unknown unit 'furlong'"},
+      {"p=P:deg", 5, "angle unit; p needs angular rate"},
+      {"time=T:deg", 8, "time needs time"},
+      {"beta=", 6, "empty column name"},
+      {"beta=:deg", 6, "empty column name"},
+  };
+  for (const auto& x : bad) {
+    INFO(x.text);
+    try {
+      (void)parse_channel_map_override(x.text);
+      FAIL_CHECK("accepted");
+    } catch (const InputError& e) {
+      CHECK(e.where().key == "--map");
+      CHECK(e.where().column == x.column);
+      CHECK_THAT(e.message(), Catch::Contains(x.message));
+    }
+  }
+}
+
+TEST_CASE("trace description: bad files name file, line, column and key", "[io][desc]") {
+  struct Bad {
+    std::string file;
+    long line;
+    long column;
+    std::string key;
+    std::string message;
+  };
+  const std::vector<Bad> corpus{
+      {"description_syntax.toml", 2, 0, "", ""},  // toml++ position; line checked, message any
+      {"description_unknown_key.toml", 3, 10, "channels.beta.colour", "unknown key"},
+      {"description_unknown_channel.toml", 1, 1, "channels.sideslip", "unknown channel"},
+      {"description_wrong_dimension.toml", 6, 8, "channels.p.unit", "needs angular rate"},
+      {"description_missing_channel.toml", 8, 1, "channels.r", "column 'YAW_RATE_2' not found"},
+      {"description_bad_segment.toml", 2, 8, "segments[1].kind", "unknown maneuver kind"},
+      {"description_unit_conflict.toml", 5, 1, "channels.beta", "contradicts the CSV header"},
+  };
+  for (const auto& b : corpus) {
+    INFO(b.file);
+    const auto path = kData + "/bad/" + b.file;
+    try {
+      const auto d = read_trace_description_file(path);
+      (void)read_described_trace(d);
+      FAIL_CHECK("accepted");
+    } catch (const InputError& e) {
+      INFO(e.what());
+      CHECK(e.where().file == path);
+      CHECK(e.where().line == b.line);
+      if (b.column > 0) CHECK(e.where().column == b.column);
+      CHECK(e.where().column > 0);
+      CHECK(e.where().key == b.key);
+      CHECK_THAT(e.message(), Catch::Contains(b.message));
+    }
+  }
+}
+
+TEST_CASE("trace description: data errors are located in the CSV", "[io][desc]") {
+  // Time checked while streaming under the description's column name.
+  const auto d = parse_trace_description("[time]\ncolumn = 'T'\n", "d.toml");
+  const std::string path = "/tmp/fqcheck_flighttest_desc_dup.csv";
+  {
+    std::ofstream out(path);
+    out << "T [s],x\n0,1\n1,2\n1,3\n";
+  }
+  try {
+    (void)read_described_trace(d, path);
+    FAIL("accepted");
+  } catch (const InputError& e) {
+    CHECK(e.where().file == path);
+    CHECK(e.where().line == 4);
+    CHECK(e.where().column == 1);
+    CHECK_THAT(e.message(), Catch::Contains("duplicate time"));
+  }
+  // A canonical channel without any unit is an error (never a guess).
+  auto dd = parse_trace_description("[channels.beta]\ncolumn = 'B'\n", "d.toml");
+  CHECK_THROWS_WITH(apply_trace_description(table_from("time_s,B\n0,1\n"), dd),
+                    Catch::Contains("no unit for column 'B'"));
+  // Time unit from the description; scale must be > 0.
+  auto dt = parse_trace_description("[time]\ncolumn='t'\nunit='ms'\n", "d.toml");
+  const auto t = apply_trace_description(table_from("t,x\n0,1\n20,2\n"), dt);
+  CHECK(t.time()[1] == Approx(0.02).epsilon(1e-15));
+  CHECK_THROWS_AS(parse_trace_description("[time]\nscale = -1\n", "d.toml"), InputError);
+  CHECK_THROWS_AS(parse_trace_description("[channels.p]\ncolumn='P'\nsign = 2\n", "d.toml"),
+                  InputError);
+  CHECK_THROWS_AS(parse_trace_description("[channels.p]\ncolumn='P'\nconvention='standard'\n",
+                                          "d.toml"),
+                  InputError);
+}
