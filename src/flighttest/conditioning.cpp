@@ -1,0 +1,502 @@
+#include "fqcheck/flighttest/conditioning.hpp"
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <cmath>
+#include <numeric>
+
+#include "fqcheck/core/units.hpp"
+
+namespace fqcheck::flighttest {
+namespace {
+
+constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+constexpr double kPi = 3.14159265358979323846;
+
+double median_of(std::vector<double> v) {
+  if (v.empty()) return kNaN;
+  const auto mid = v.begin() + static_cast<std::ptrdiff_t>(v.size() / 2);
+  std::nth_element(v.begin(), mid, v.end());
+  double m = *mid;
+  if (v.size() % 2 == 0) m = 0.5 * (m + *std::max_element(v.begin(), mid));
+  return m;
+}
+
+bool strictly_increasing(const std::vector<double>& t) {
+  for (std::size_t i = 1; i < t.size(); ++i) {
+    if (!(t[i] > t[i - 1])) return false;
+  }
+  return !t.empty() && std::isfinite(t.front()) && std::isfinite(t.back());
+}
+
+struct Biquad {
+  double b0, b1, b2, a1, a2;
+};
+
+Biquad butterworth_lowpass(double dt_s, double cutoff_hz) {
+  const double k = std::tan(kPi * cutoff_hz * dt_s);
+  const double s2 = std::sqrt(2.0);
+  const double norm = 1.0 / (1.0 + s2 * k + k * k);
+  Biquad f{};
+  f.b0 = k * k * norm;
+  f.b1 = 2.0 * f.b0;
+  f.b2 = f.b0;
+  f.a1 = 2.0 * (k * k - 1.0) * norm;
+  f.a2 = (1.0 - s2 * k + k * k) * norm;
+  return f;
+}
+
+// Direct form II transposed, started in steady state at x[0] (forward) or x[n-1] (reverse).
+void run_biquad(const Biquad& f, double* x, std::size_t n, bool reverse) {
+  if (n == 0) return;
+  auto at = [&](std::size_t i) -> double& { return reverse ? x[n - 1 - i] : x[i]; };
+  const double x0 = at(0);
+  double z1 = (1.0 - f.b0) * x0;
+  double z2 = (f.b2 - f.a2) * x0;
+  for (std::size_t i = 0; i < n; ++i) {
+    const double in = at(i);
+    const double y = f.b0 * in + z1;
+    z1 = f.b1 * in - f.a1 * y + z2;
+    z2 = f.b2 * in - f.a2 * y;
+    at(i) = y;
+  }
+}
+
+std::size_t padding_samples(double dt_s, double cutoff_hz) {
+  return static_cast<std::size_t>(std::ceil(3.0 / (cutoff_hz * dt_s)));
+}
+
+// Filters one finite run in place with odd reflection padding.
+void filtfilt_run(const Biquad& f, double* x, std::size_t n, std::size_t pad,
+                  std::vector<double>& work) {
+  pad = std::min(pad, n - 1);
+  work.resize(n + 2 * pad);
+  for (std::size_t m = 0; m < pad; ++m) {
+    work[pad - 1 - m] = 2.0 * x[0] - x[m + 1];
+    work[pad + n + m] = 2.0 * x[n - 1] - x[n - 2 - m];
+  }
+  std::copy(x, x + n, work.begin() + static_cast<std::ptrdiff_t>(pad));
+  run_biquad(f, work.data(), work.size(), false);
+  run_biquad(f, work.data(), work.size(), true);
+  std::copy(work.begin() + static_cast<std::ptrdiff_t>(pad),
+            work.begin() + static_cast<std::ptrdiff_t>(pad + n), x);
+}
+
+// Control channels used to find activity: aileron, and the pilot's rudder when it can be told
+// from the augmentation (delta_r_pilot, else delta_r - delta_r_sas, else delta_r).
+std::vector<std::vector<double>> control_signals(const std::vector<Channel>& chans) {
+  std::vector<std::vector<double>> out;
+  auto find = [&](std::string_view name) -> const Channel* {
+    for (const auto& c : chans) {
+      if (c.name == name) return &c;
+    }
+    return nullptr;
+  };
+  auto deg = [&](const Channel& c) {
+    const double f = conversion_factor(c.unit, "deg").value_or(kNaN);
+    std::vector<double> v(c.values);
+    for (auto& x : v) x *= f;
+    return v;
+  };
+  if (const auto* a = find(channels::aileron)) out.push_back(deg(*a));
+  if (const auto* rp = find(channels::rudder_pilot)) {
+    out.push_back(deg(*rp));
+  } else if (const auto* r = find(channels::rudder)) {
+    auto v = deg(*r);
+    if (const auto* sas = find(channels::rudder_augmentation)) {
+      const auto s = deg(*sas);
+      for (std::size_t i = 0; i < v.size(); ++i) v[i] -= s[i];
+    }
+    out.push_back(std::move(v));
+  }
+  return out;
+}
+
+std::optional<QuietWindow> quiet_window_of(const std::vector<double>& t,
+                                           const std::vector<Channel>& chans,
+                                           double threshold_deg, double max_length_s) {
+  if (t.size() < 2) return std::nullopt;
+  const auto controls = control_signals(chans);
+  if (controls.empty()) return std::nullopt;
+  std::size_t first_active = t.size();
+  for (const auto& u : controls) {
+    std::vector<double> head;
+    for (std::size_t i = 0; i < u.size() && t[i] <= t.front() + 1.0; ++i) {
+      if (std::isfinite(u[i])) head.push_back(u[i]);
+    }
+    if (head.empty()) continue;
+    const double ref = median_of(head);
+    for (std::size_t i = 0; i < u.size() && i < first_active; ++i) {
+      if (std::isfinite(u[i]) && std::abs(u[i] - ref) > threshold_deg) {
+        first_active = i;
+        break;
+      }
+    }
+  }
+  if (first_active >= t.size()) return std::nullopt;  // no input at all: nothing is "before"
+  const double end = t[first_active] - 0.5;
+  const double start = std::max(t.front(), end - max_length_s);
+  if (end - start < 0.5) return std::nullopt;
+  return QuietWindow{start, end};
+}
+
+double floor_in_unit(const std::string& unit, double min_deviation_canonical) {
+  // The floor is stated in canonical units (deg, deg/s, ft/s^2); convert to the channel's.
+  const auto info = lookup_unit(unit);
+  if (!info || info->to_canonical == 0.0) return min_deviation_canonical;
+  return min_deviation_canonical / info->to_canonical;
+}
+
+bool is_physical(const std::string& unit) {
+  const auto info = lookup_unit(unit);
+  return info && (info->dimension == Dimension::angle ||
+                  info->dimension == Dimension::angular_rate ||
+                  info->dimension == Dimension::acceleration);
+}
+
+void remove_trim_in_place(std::vector<Channel>& chans, const std::vector<double>& time,
+                          double t0, double t1, const std::vector<std::string>& names,
+                          std::vector<ChannelBias>& out) {
+  const auto lo = static_cast<std::size_t>(std::lower_bound(time.begin(), time.end(), t0) -
+                                           time.begin());
+  const auto hi = static_cast<std::size_t>(std::upper_bound(time.begin(), time.end(), t1) -
+                                           time.begin());
+  for (auto& c : chans) {
+    if (std::find(names.begin(), names.end(), c.name) == names.end()) continue;
+    double sum = 0.0;
+    std::size_t n = 0;
+    for (std::size_t i = lo; i < hi; ++i) {
+      if (std::isfinite(c.values[i])) {
+        sum += c.values[i];
+        ++n;
+      }
+    }
+    if (n == 0) continue;
+    const double bias = sum / static_cast<double>(n);
+    for (auto& v : c.values) v -= bias;
+    out.push_back({c.name, c.unit, bias, n});
+  }
+}
+
+}  // namespace
+
+SamplingSummary sampling_summary(const std::vector<double>& time_s, double gap_factor) {
+  SamplingSummary s;
+  s.samples = time_s.size();
+  if (time_s.size() < 2 || !strictly_increasing(time_s)) return s;
+  std::vector<double> dt(time_s.size() - 1);
+  for (std::size_t i = 0; i + 1 < time_s.size(); ++i) dt[i] = time_s[i + 1] - time_s[i];
+  s.min_dt_s = *std::min_element(dt.begin(), dt.end());
+  s.max_dt_s = *std::max_element(dt.begin(), dt.end());
+  s.median_dt_s = median_of(dt);
+  const double limit = gap_factor * s.median_dt_s;
+  for (std::size_t i = 0; i < dt.size(); ++i) {
+    if (dt[i] > limit) {
+      s.gaps.push_back({time_s[i], time_s[i + 1]});
+    } else {
+      s.relative_jitter = std::max(s.relative_jitter, std::abs(dt[i] - s.median_dt_s) / s.median_dt_s);
+    }
+  }
+  return s;
+}
+
+bool window_has_gap(const std::vector<DataGap>& gaps, double t0_s, double t1_s) {
+  for (const auto& g : gaps) {
+    if (g.start_s < t1_s && g.end_s > t0_s) return true;
+  }
+  return false;
+}
+
+Trace resample_uniform(const Trace& trace, double dt_s, const std::vector<DataGap>& gaps) {
+  const auto& t = trace.time();
+  if (!(dt_s > 0.0) || t.size() < 2 || !strictly_increasing(t)) return trace;
+  const double t0 = t.front();
+  const auto n = static_cast<std::size_t>(std::floor((t.back() - t0) / dt_s * (1.0 + 1e-12))) + 1;
+  std::vector<double> grid(n);
+  std::vector<std::size_t> index(n);
+  std::vector<double> weight(n);  // NaN = inside a gap
+  std::size_t j = 0;
+  std::size_t g = 0;
+  for (std::size_t k = 0; k < n; ++k) {
+    const double tk = std::min(t0 + static_cast<double>(k) * dt_s, t.back());
+    grid[k] = tk;
+    while (j + 2 < t.size() && t[j + 1] <= tk) ++j;
+    while (g < gaps.size() && gaps[g].end_s - 1e-6 * dt_s <= tk) ++g;
+    const double eps = 1e-6 * dt_s;  // grid points that coincide with the bounding samples
+    const bool in_gap =
+        g < gaps.size() && gaps[g].start_s + eps < tk && tk < gaps[g].end_s - eps;
+    index[k] = j;
+    weight[k] = in_gap ? kNaN : (tk - t[j]) / (t[j + 1] - t[j]);
+  }
+  std::vector<Channel> out;
+  out.reserve(trace.channels().size());
+  for (const auto& c : trace.channels()) {
+    Channel r{c.name, c.unit, std::vector<double>(n)};
+    for (std::size_t k = 0; k < n; ++k) {
+      const double w = weight[k];
+      const std::size_t i = index[k];
+      r.values[k] = std::isnan(w) ? kNaN
+                    : w == 0.0    ? c.values[i]
+                    : w == 1.0    ? c.values[i + 1]
+                                  : c.values[i] + w * (c.values[i + 1] - c.values[i]);
+    }
+    out.push_back(std::move(r));
+  }
+  return Trace(std::move(grid), std::move(out), trace.metadata());
+}
+
+SpikeReport hampel_filter(std::vector<double>& values, const std::vector<double>& time_s,
+                          std::size_t half_width, double n_sigma, double min_deviation) {
+  SpikeReport report;
+  const std::size_t n = values.size();
+  if (n < 3 || half_width == 0) return report;
+  const std::vector<double> original = values;
+  std::vector<double> window;
+  window.reserve(2 * half_width + 1);
+  std::vector<double> dev;
+  dev.reserve(2 * half_width + 1);
+  auto sorted_median = [](std::vector<double>& w) {
+    // insertion sort: windows are small
+    for (std::size_t a = 1; a < w.size(); ++a) {
+      const double v = w[a];
+      std::size_t b = a;
+      while (b > 0 && w[b - 1] > v) {
+        w[b] = w[b - 1];
+        --b;
+      }
+      w[b] = v;
+    }
+    const std::size_t m = w.size() / 2;
+    return w.size() % 2 ? w[m] : 0.5 * (w[m - 1] + w[m]);
+  };
+  for (std::size_t i = 0; i < n; ++i) {
+    const double x = original[i];
+    if (!std::isfinite(x)) continue;
+    const std::size_t lo = i >= half_width ? i - half_width : 0;
+    const std::size_t hi = std::min(n - 1, i + half_width);
+    window.clear();
+    for (std::size_t k = lo; k <= hi; ++k) {
+      if (std::isfinite(original[k])) window.push_back(original[k]);
+    }
+    if (window.size() < 3) continue;
+    const double med = sorted_median(window);
+    const double d = std::abs(x - med);
+    if (d <= min_deviation) continue;
+    dev.clear();
+    for (double w : window) dev.push_back(std::abs(w - med));
+    const double mad = sorted_median(dev);
+    if (d <= n_sigma * 1.4826 * mad) continue;
+    values[i] = med;
+    if (report.times_s.size() < 20 && i < time_s.size()) report.times_s.push_back(time_s[i]);
+    ++report.replaced;
+  }
+  return report;
+}
+
+std::vector<std::string> default_trim_channels() {
+  return {"beta", "p", "r", "ay", "delta_a", "delta_r", "delta_r_pilot", "delta_r_sas"};
+}
+
+TrimResult remove_trim(const Trace& trace, double t0_s, double t1_s,
+                       const std::vector<std::string>& channel_names) {
+  TrimResult r;
+  r.window_start_s = t0_s;
+  r.window_end_s = t1_s;
+  std::vector<Channel> chans = trace.channels();
+  remove_trim_in_place(chans, trace.time(), t0_s, t1_s, channel_names, r.biases);
+  r.trace = Trace(trace.time(), std::move(chans), trace.metadata());
+  return r;
+}
+
+std::optional<QuietWindow> initial_quiet_window(const Trace& trace, double threshold_deg,
+                                                double max_length_s) {
+  return quiet_window_of(trace.time(), trace.channels(), threshold_deg, max_length_s);
+}
+
+bool lowpass_zero_phase(std::vector<double>& values, double dt_s, double cutoff_hz) {
+  if (!(dt_s > 0.0) || !(cutoff_hz > 0.0) || !std::isfinite(cutoff_hz)) return false;
+  const double nyquist = 0.5 / dt_s;
+  if (cutoff_hz >= 0.4 * nyquist) return false;
+  const Biquad f = butterworth_lowpass(dt_s, cutoff_hz);
+  const std::size_t pad = padding_samples(dt_s, cutoff_hz);
+  std::vector<double> work;
+  std::size_t i = 0;
+  const std::size_t n = values.size();
+  while (i < n) {
+    while (i < n && !std::isfinite(values[i])) ++i;
+    std::size_t j = i;
+    while (j < n && std::isfinite(values[j])) ++j;
+    if (j - i >= std::max<std::size_t>(pad, 8)) filtfilt_run(f, values.data() + i, j - i, pad, work);
+    i = j;
+  }
+  return true;
+}
+
+std::optional<double> estimate_oscillation_frequency_rad_s(const std::vector<double>& values,
+                                                           double dt_s, double f_min_hz,
+                                                           double f_max_hz) {
+  if (!(dt_s > 0.0) || !(f_max_hz > f_min_hz) || !(f_min_hz > 0.0)) return std::nullopt;
+  // Block-average down to <= 10 Hz, then first differences (whitens steps and ramps).
+  const auto m = std::max<std::size_t>(1, static_cast<std::size_t>(std::floor(0.1 / dt_s)));
+  const double dtd = dt_s * static_cast<double>(m);
+  std::vector<double> x;
+  x.reserve(values.size() / m + 1);
+  for (std::size_t i = 0; i + m <= values.size(); i += m) {
+    double s = 0.0;
+    std::size_t k = 0;
+    for (std::size_t j = i; j < i + m; ++j) {
+      if (std::isfinite(values[j])) {
+        s += values[j];
+        ++k;
+      }
+    }
+    x.push_back(k ? s / static_cast<double>(k) : kNaN);
+  }
+  std::vector<double> d;
+  d.reserve(x.size());
+  for (std::size_t i = 1; i < x.size(); ++i) {
+    const double v = x[i] - x[i - 1];
+    d.push_back(std::isfinite(v) ? v : 0.0);
+  }
+  const double duration = dtd * static_cast<double>(d.size());
+  if (duration < 2.0 / f_min_hz || f_max_hz >= 0.5 / dtd) return std::nullopt;
+  const double mean = std::accumulate(d.begin(), d.end(), 0.0) / static_cast<double>(d.size());
+  double energy = 0.0;
+  for (auto& v : d) {
+    v -= mean;
+    energy += v * v;
+  }
+  if (!(energy > 0.0)) return std::nullopt;
+  const std::size_t nf = 600;
+  std::vector<double> power(nf);
+  for (std::size_t k = 0; k < nf; ++k) {
+    const double f = f_min_hz + (f_max_hz - f_min_hz) * static_cast<double>(k) / (nf - 1);
+    const double w = 2.0 * kPi * f * dtd;
+    // Goertzel recurrence
+    const double c = 2.0 * std::cos(w);
+    double s1 = 0.0, s2 = 0.0;
+    for (double v : d) {
+      const double s0 = v + c * s1 - s2;
+      s2 = s1;
+      s1 = s0;
+    }
+    power[k] = s1 * s1 + s2 * s2 - c * s1 * s2;
+  }
+  const auto kmax =
+      static_cast<std::size_t>(std::max_element(power.begin(), power.end()) - power.begin());
+  if (kmax == 0 || kmax == nf - 1) return std::nullopt;
+  const double y0 = power[kmax - 1], y1 = power[kmax], y2 = power[kmax + 1];
+  const double denom = y0 - 2.0 * y1 + y2;
+  const double shift = denom != 0.0 ? 0.5 * (y0 - y2) / denom : 0.0;
+  const double df = (f_max_hz - f_min_hz) / (nf - 1);
+  const double f = f_min_hz + (static_cast<double>(kmax) + shift) * df;
+  return 2.0 * kPi * f;
+}
+
+ConditionedTrace condition_trace(const Trace& trace, const ConditioningOptions& o) {
+  ConditionedTrace out;
+  auto& rep = out.report;
+  rep.sampling = sampling_summary(trace.time(), o.gap_factor);
+  if (trace.size() < 2 || std::isnan(rep.sampling.median_dt_s)) {
+    rep.notes.push_back("not conditioned: fewer than 2 samples or time not strictly increasing");
+    out.trace = trace;
+    return out;
+  }
+  // 1-2. Resampling.
+  const double dt = o.resample_dt_s.value_or(rep.sampling.median_dt_s);
+  Trace work;
+  const bool resample = o.resample_dt_s.has_value() ||
+                        rep.sampling.relative_jitter > o.jitter_tolerance ||
+                        !rep.sampling.gaps.empty();
+  if (resample) {
+    work = resample_uniform(trace, dt, rep.sampling.gaps);
+    rep.resampled = true;
+    rep.resampled_from_dt_s = rep.sampling.median_dt_s;
+    rep.resampled_to_dt_s = dt;
+    rep.resampling_method = "linear interpolation onto t0 + k dt; NaN inside gaps";
+    if (!rep.sampling.gaps.empty()) {
+      rep.notes.push_back(fmt::format("{} gap(s) longer than {} x median dt: left as NaN, "
+                                      "maneuvers spanning them are indeterminate",
+                                      rep.sampling.gaps.size(), o.gap_factor));
+    }
+  }
+  const Trace& src = resample ? work : trace;
+  std::vector<Channel> chans = src.channels();
+  const auto& time = src.time();
+
+  // 3. Spikes.
+  if (o.despike) {
+    for (auto& c : chans) {
+      if (!is_physical(c.unit)) continue;
+      auto r = hampel_filter(c.values, time, o.hampel_half_width, o.hampel_n_sigma,
+                             floor_in_unit(c.unit, o.hampel_min_deviation));
+      if (r.replaced > 0) {
+        r.channel = c.name;
+        rep.spikes.push_back(std::move(r));
+      }
+    }
+  }
+  // 4. Trim, from the quiet data before the first input.
+  if (o.remove_trim) {
+    rep.trim_window = o.trim_window;
+    if (!rep.trim_window) {
+      rep.trim_window = quiet_window_of(time, chans, 0.25, 10.0);
+    }
+    if (rep.trim_window) {
+      remove_trim_in_place(chans, time, rep.trim_window->start_s, rep.trim_window->end_s,
+                           o.trim_channels, rep.biases);
+    } else {
+      rep.notes.push_back("no trim removed: no quiet data (>= 0.5 s) before a control input");
+    }
+  }
+  // 5. Low-pass.
+  if (o.lowpass) {
+    const double dt_now = resample ? dt : rep.sampling.median_dt_s;
+    std::optional<double> wd = o.dutch_roll_frequency_rad_s;
+    if (wd) {
+      rep.dutch_roll_frequency_source = "given";
+    } else {
+      for (std::string_view name : {channels::sideslip, channels::yaw_rate}) {
+        auto it = std::find_if(chans.begin(), chans.end(),
+                               [&](const Channel& c) { return c.name == name; });
+        if (it == chans.end()) continue;
+        wd = estimate_oscillation_frequency_rad_s(it->values, dt_now);
+        if (wd) {
+          rep.dutch_roll_frequency_source = fmt::format("estimated from {} (periodogram peak)", name);
+          break;
+        }
+      }
+    }
+    double fc = o.fallback_cutoff_hz;
+    if (wd) {
+      rep.dutch_roll_frequency_rad_s = *wd;
+      fc = o.cutoff_to_dutch_roll_ratio * *wd / (2.0 * kPi);
+    } else {
+      rep.dutch_roll_frequency_source = "none";
+      rep.notes.push_back(fmt::format("no Dutch-roll frequency: fallback cut-off {} Hz", fc));
+    }
+    rep.filter_cutoff_hz = fc;
+    rep.filter = fmt::format(
+        "2nd-order Butterworth low-pass, forward-backward (zero phase), fc = {:.4g} Hz{}", fc,
+        wd ? fmt::format(" = {} x f_d", o.cutoff_to_dutch_roll_ratio) : std::string());
+    for (auto& c : chans) {
+      if (std::find(o.lowpass_channels.begin(), o.lowpass_channels.end(), c.name) ==
+          o.lowpass_channels.end()) {
+        continue;
+      }
+      if (lowpass_zero_phase(c.values, dt_now, fc)) {
+        rep.filtered = true;
+        rep.filtered_channels.push_back(c.name);
+      } else {
+        rep.notes.push_back(fmt::format("{} not low-passed: fc {:.4g} Hz >= 0.4 x Nyquist", c.name, fc));
+      }
+    }
+  }
+  auto meta = src.metadata();
+  meta["conditioned"] = "yes";
+  out.trace = Trace(time, std::move(chans), std::move(meta));
+  return out;
+}
+
+}  // namespace fqcheck::flighttest

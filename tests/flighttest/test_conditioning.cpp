@@ -1,0 +1,257 @@
+#include "fqcheck/flighttest/conditioning.hpp"
+
+#include <catch2/catch.hpp>
+
+#include <cmath>
+#include <random>
+
+using namespace fqcheck;
+using namespace fqcheck::flighttest;
+
+namespace {
+constexpr double kPi = 3.14159265358979323846;
+
+// Least-squares amplitude and phase (deg) of a sinusoid of known frequency over [i0, i1).
+std::pair<double, double> fit_sinusoid(const std::vector<double>& t, const std::vector<double>& y,
+                                       double w, std::size_t i0, std::size_t i1) {
+  double ss = 0, cc = 0, sc = 0, ys = 0, yc = 0;
+  for (std::size_t i = i0; i < i1; ++i) {
+    const double s = std::sin(w * t[i]), c = std::cos(w * t[i]);
+    ss += s * s;
+    cc += c * c;
+    sc += s * c;
+    ys += y[i] * s;
+    yc += y[i] * c;
+  }
+  const double det = ss * cc - sc * sc;
+  const double a = (ys * cc - yc * sc) / det;  // y ~ a sin + b cos
+  const double b = (yc * ss - ys * sc) / det;
+  return {std::hypot(a, b), std::atan2(b, a) * 180.0 / kPi};
+}
+
+std::vector<double> uniform_time(double dt, std::size_t n) {
+  std::vector<double> t(n);
+  for (std::size_t i = 0; i < n; ++i) t[i] = static_cast<double>(i) * dt;
+  return t;
+}
+}  // namespace
+
+TEST_CASE("conditioning: jittered sampling resampled to the median dt", "[flighttest][cond]") {
+  std::mt19937 rng(42);
+  std::uniform_real_distribution<double> jitter(-0.2, 0.2);
+  const double dt = 0.01, w = 1.4;
+  std::vector<double> t, beta;
+  double now = 0.0;
+  for (int i = 0; i < 3000; ++i) {
+    t.push_back(now);
+    beta.push_back(std::sin(w * now));
+    now += dt * (1.0 + jitter(rng));
+  }
+  const Trace trace(t, {{"beta", "deg", beta}});
+  ConditioningOptions o;
+  o.lowpass = false;
+  o.despike = false;
+  const auto out = condition_trace(trace, o);
+  const auto& rep = out.report;
+  CHECK(rep.resampled);
+  CHECK(rep.sampling.relative_jitter > 0.15);
+  CHECK(rep.resampled_to_dt_s == Approx(dt).epsilon(0.02));
+  CHECK(rep.sampling.gaps.empty());
+  // Linear-interpolation error bound (w dt_max)^2 / 8 with dt_max = 1.2 dt.
+  const double bound = std::pow(w * 1.2 * dt, 2) / 8.0;
+  double worst = 0.0;
+  const auto& tr = out.trace.time();
+  const auto& br = out.trace.values("beta");
+  for (std::size_t k = 0; k < tr.size(); ++k) {
+    CHECK(tr[k] == Approx(tr[0] + k * rep.resampled_to_dt_s).margin(1e-9));
+    worst = std::max(worst, std::abs(br[k] - std::sin(w * tr[k])));
+  }
+  CHECK(worst < bound);
+  CHECK(worst > 0.0);
+  // Uniform data is not resampled.
+  const Trace uniform(uniform_time(dt, 100), {{"beta", "deg", std::vector<double>(100, 1.0)}});
+  CHECK_FALSE(condition_trace(uniform, o).report.resampled);
+}
+
+TEST_CASE("conditioning: gaps are found, reported and never interpolated", "[flighttest][cond]") {
+  std::vector<double> t;
+  for (int i = 0; i <= 1000; ++i) {
+    if (i > 400 && i < 450) continue;  // 0.5-s hole after t = 4.00 s
+    t.push_back(i * 0.01);
+  }
+  std::vector<double> x(t.size());
+  for (std::size_t i = 0; i < t.size(); ++i) x[i] = t[i];
+  const auto s = sampling_summary(t);
+  REQUIRE(s.gaps.size() == 1);
+  CHECK(s.gaps[0].start_s == Approx(4.00));
+  CHECK(s.gaps[0].end_s == Approx(4.50));
+  CHECK(s.median_dt_s == Approx(0.01));
+  CHECK(window_has_gap(s.gaps, 3.0, 10.0));
+  CHECK(window_has_gap(s.gaps, 4.2, 4.3));
+  CHECK_FALSE(window_has_gap(s.gaps, 0.0, 3.99));
+  CHECK_FALSE(window_has_gap(s.gaps, 4.5, 10.0));
+  ConditioningOptions o;
+  o.lowpass = false;
+  const auto out = condition_trace(Trace(t, {{"beta", "deg", x}}), o);
+  REQUIRE(out.report.sampling.gaps.size() == 1);
+  CHECK(out.report.resampled);
+  const auto& tr = out.trace.time();
+  const auto& xr = out.trace.values("beta");
+  std::size_t nan_count = 0;
+  for (std::size_t k = 0; k < tr.size(); ++k) {
+    const bool inside = tr[k] > 4.0 + 1e-9 && tr[k] < 4.5 - 1e-9;
+    if (inside) {
+      CHECK(std::isnan(xr[k]));
+      ++nan_count;
+    } else {
+      CHECK(xr[k] == Approx(tr[k]).margin(1e-9));
+    }
+  }
+  CHECK(nan_count == 49);
+  // A larger factor accepts the hole as sampling.
+  CHECK(sampling_summary(t, 100.0).gaps.empty());
+}
+
+TEST_CASE("conditioning: trim bias from the quiet data before the input", "[flighttest][cond]") {
+  const double dt = 0.02;
+  const auto t = uniform_time(dt, 1000);  // 20 s
+  std::vector<double> beta(t.size()), phi(t.size()), da(t.size()), p(t.size());
+  for (std::size_t i = 0; i < t.size(); ++i) {
+    const double after = t[i] >= 6.0 ? t[i] - 6.0 : 0.0;
+    da[i] = 0.3 + (t[i] >= 6.0 ? 5.0 : 0.0);              // trim 0.3 deg, step 5 deg at 6 s
+    beta[i] = 0.7 + 0.2 * std::sin(1.3 * after);          // bias 0.7 deg
+    p[i] = -0.4 + 3.0 * (1.0 - std::exp(-after));         // bias -0.4 deg/s
+    phi[i] = 20.0;                                        // a state, never trimmed
+  }
+  const Trace trace(t, {{"beta", "deg", beta}, {"p", "deg/s", p}, {"phi", "deg", phi},
+                        {"delta_a", "deg", da}});
+  const auto w = initial_quiet_window(trace);
+  REQUIRE(w);
+  CHECK(w->end_s == Approx(6.0 - 0.5));
+  CHECK(w->start_s == 0.0);
+  ConditioningOptions o;
+  o.lowpass = false;
+  const auto out = condition_trace(trace, o);
+  std::map<std::string, double> bias;
+  for (const auto& b : out.report.biases) bias[b.channel] = b.bias;
+  CHECK(bias.at("beta") == Approx(0.7).epsilon(1e-12));
+  CHECK(bias.at("p") == Approx(-0.4).epsilon(1e-12));
+  CHECK(bias.at("delta_a") == Approx(0.3).epsilon(1e-12));
+  CHECK_FALSE(bias.contains("phi"));
+  CHECK(out.trace.values("phi")[500] == 20.0);
+  CHECK(out.trace.values("beta")[100] == Approx(0.0).margin(1e-12));
+  CHECK(out.trace.values("delta_a")[900] == Approx(5.0).epsilon(1e-12));
+  // No input: no quiet window, nothing removed, a note.
+  const Trace still(t, {{"beta", "deg", beta}, {"delta_a", "deg", std::vector<double>(t.size())}});
+  const auto none = condition_trace(still, o);
+  CHECK(none.report.biases.empty());
+  CHECK_FALSE(none.report.notes.empty());
+}
+
+TEST_CASE("conditioning: forward-backward Butterworth is zero phase", "[flighttest][cond]") {
+  const double dt = 0.01, fc = 1.0;
+  const auto t = uniform_time(dt, 6001);  // 60 s
+  const std::size_t i0 = 1000, i1 = 5000;   // away from the ends
+  // Forward-backward: |H|^2 of the analogue Butterworth 1/(1 + (W/Wc)^4) at the bilinear-warped
+  // frequency W = tan(pi f dt) (pre-warped so that W/Wc = 1 at fc exactly).
+  auto expected = [&](double f) {
+    const double ratio = std::tan(kPi * f * dt) / std::tan(kPi * fc * dt);
+    return 1.0 / (1.0 + std::pow(ratio, 4));
+  };
+  struct Row {
+    double f_hz;
+  };
+  for (const Row row : {Row{0.2}, Row{0.25}, Row{1.0}, Row{3.0}}) {
+    INFO("f = " << row.f_hz << " Hz");
+    const double w = 2.0 * kPi * row.f_hz;
+    std::vector<double> y(t.size());
+    for (std::size_t i = 0; i < t.size(); ++i) y[i] = std::sin(w * t[i] + 0.3);
+    REQUIRE(lowpass_zero_phase(y, dt, fc));
+    const auto [amp, phase] = fit_sinusoid(t, y, w, i0, i1);
+    CHECK(amp == Approx(expected(row.f_hz)).epsilon(1e-3));
+    CHECK(phase == Approx(0.3 * 180.0 / kPi).margin(1.0));
+    if (row.f_hz <= 0.25) {
+      CHECK(std::abs(amp - 1.0) < 0.01);  // the stated acceptance: amplitude within 1 %
+    }
+  }
+  // Refuses when the cut-off is too close to Nyquist.
+  std::vector<double> z(100, 1.0);
+  CHECK_FALSE(lowpass_zero_phase(z, 0.1, 2.0));
+  // A constant stays constant (steady-state initial conditions: no edge transient).
+  std::vector<double> c(500, 3.25);
+  REQUIRE(lowpass_zero_phase(c, dt, fc));
+  for (double v : c) CHECK(v == Approx(3.25).epsilon(1e-12));
+}
+
+TEST_CASE("conditioning: Hampel filter removes spikes, keeps steps", "[flighttest][cond]") {
+  const double dt = 0.01;
+  const auto t = uniform_time(dt, 2000);
+  std::vector<double> clean(t.size());
+  for (std::size_t i = 0; i < t.size(); ++i) clean[i] = 2.0 * std::sin(1.3 * t[i]);
+  auto x = clean;
+  const std::vector<std::size_t> spikes{100, 555, 556, 1200, 1999};
+  for (auto i : spikes) x[i] += (i % 2 ? -4.0 : 6.0);
+  const auto r = hampel_filter(x, t);
+  CHECK(r.replaced == spikes.size());
+  // Replaced by the window median: within 3 samples of slope (2.6 deg/s x 0.01 s) of clean.
+  for (auto i : spikes) CHECK(x[i] == Approx(clean[i]).margin(3 * 2.6 * dt));
+  for (std::size_t i = 0; i < t.size(); ++i) {
+    if (std::find(spikes.begin(), spikes.end(), i) == spikes.end()) CHECK(x[i] == clean[i]);
+  }
+  // A step and a 1-s pulse are not spikes.
+  std::vector<double> u(t.size(), 0.0);
+  for (std::size_t i = 500; i < t.size(); ++i) u[i] = 5.0;
+  for (std::size_t i = 1000; i < 1100; ++i) u[i] = -5.0;
+  const auto before = u;
+  CHECK(hampel_filter(u, t).replaced == 0);
+  CHECK(u == before);
+  // NaN samples are skipped.
+  std::vector<double> n{1.0, std::nan(""), 1.0, 50.0, 1.0, 1.0, std::nan("")};
+  const auto rn = hampel_filter(n, uniform_time(dt, n.size()));
+  CHECK(rn.replaced == 1);
+  CHECK(n[3] == 1.0);
+  CHECK(std::isnan(n[1]));
+}
+
+TEST_CASE("conditioning: Dutch-roll frequency estimate and the cut-off", "[flighttest][cond]") {
+  const double dt = 0.01, wd = 1.3;
+  const auto t = uniform_time(dt, 9001);  // 90 s
+  std::vector<double> beta(t.size()), da(t.size());
+  for (std::size_t i = 0; i < t.size(); ++i) {
+    const double a = t[i] > 10.0 ? t[i] - 10.0 : 0.0;
+    da[i] = t[i] > 10.0 ? 2.0 : 0.0;
+    beta[i] = 0.05 * a + 1.5 * std::exp(-0.03 * a) * std::sin(wd * a);  // ramp + Dutch roll
+  }
+  const auto est = estimate_oscillation_frequency_rad_s(beta, dt);
+  REQUIRE(est);
+  CHECK(*est == Approx(wd).epsilon(0.02));
+  const auto out = condition_trace(Trace(t, {{"beta", "deg", beta}, {"delta_a", "deg", da}}));
+  CHECK(out.report.filtered);
+  CHECK(out.report.dutch_roll_frequency_source == "estimated from beta (periodogram peak)");
+  CHECK(out.report.filter_cutoff_hz == Approx(5.0 * wd / (2 * kPi)).epsilon(0.02));
+  CHECK(out.report.filtered_channels == std::vector<std::string>{"beta"});
+  // Flat or short data: no estimate.
+  CHECK_FALSE(estimate_oscillation_frequency_rad_s(std::vector<double>(9001, 1.0), dt));
+  CHECK_FALSE(estimate_oscillation_frequency_rad_s(std::vector<double>(100, 1.0), dt));
+  // Given frequency is used as is.
+  ConditioningOptions o;
+  o.dutch_roll_frequency_rad_s = 2.0;
+  const auto given = condition_trace(Trace(t, {{"beta", "deg", beta}}), o);
+  CHECK(given.report.dutch_roll_frequency_source == "given");
+  CHECK(given.report.filter_cutoff_hz == Approx(5.0 * 2.0 / (2 * kPi)));
+}
+
+TEST_CASE("conditioning: bad data never throws", "[flighttest][cond]") {
+  CHECK_NOTHROW(condition_trace(Trace()));
+  CHECK_FALSE(condition_trace(Trace()).report.notes.empty());
+  const Trace one({0.0}, {{"beta", "deg", {1.0}}});
+  CHECK(condition_trace(one).trace.values("beta") == std::vector<double>{1.0});
+  const Trace backwards({0.0, 1.0, 0.5}, {{"beta", "deg", {1.0, 2.0, 3.0}}});
+  const auto b = condition_trace(backwards);
+  CHECK_FALSE(b.report.notes.empty());
+  CHECK(b.trace.values("beta") == std::vector<double>{1.0, 2.0, 3.0});
+  std::vector<double> nan_time{0.0, std::nan(""), 2.0};
+  CHECK_NOTHROW(condition_trace(Trace(nan_time, {{"beta", "deg", {1.0, 2.0, 3.0}}})));
+  const auto s = sampling_summary({});
+  CHECK(std::isnan(s.median_dt_s));
+}
