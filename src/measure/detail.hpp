@@ -41,4 +41,19 @@ inline void point(Provenance& p, std::string role, double t, double v, const std
 
 inline bool finite(double x) { return std::isfinite(x); }
 
+// u = scale * (x - offset), same time base.
+inline Signal transformed(const Signal& s, double offset, double scale) {
+  Signal u = s;
+  for (auto& v : u.values) v = scale * (v - offset);
+  return u;
+}
+
+inline Provenance base(std::string definition, std::string source, std::string channel) {
+  Provenance p;
+  p.definition = std::move(definition);
+  p.source = std::move(source);
+  p.channel = std::move(channel);
+  return p;
+}
+
 }  // namespace fqcheck::measure::detail

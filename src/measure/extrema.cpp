@@ -79,10 +79,8 @@ ExtremaResult find_extrema(const Signal& s, double reference, double from_s, dou
   auto range = samples_in(s, from_s, to_s);
   if (!range || range->count() < 3) return res;
   std::size_t lo = range->first, hi = range->last;
-  // strictly inside the window
+  // samples at or before from_s are discounted (input end); the sample at to_s is kept
   if (s.time_s[lo] <= from_s && lo + 1 <= hi) ++lo;
-  if (s.time_s[hi] >= to_s && hi > lo) --hi;
-  // samples at lo-1 / hi+1 exist only if the window is interior; the scan itself uses [lo, hi]
   if (hi < lo + 2) return res;
   res.window_start_s = s.time_s[lo];
   res.window_end_s = s.time_s[hi];

@@ -1,6 +1,7 @@
 #include "fqcheck/measure/dutch_roll.hpp"
 
 #include <catch2/catch.hpp>
+#include <algorithm>
 #include <cmath>
 #include <random>
 

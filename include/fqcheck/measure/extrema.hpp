@@ -62,8 +62,8 @@ struct ExtremaResult {
   double window_end_s = std::numeric_limits<double>::quiet_NaN();
 };
 
-// Extrema with from_s < t < to_s (samples strictly inside the window; window clipped to the
-// record). Never throws; an empty or flat window gives no extrema.
+// Extrema of the samples with from_s < t <= to_s (window clipped to the record), excluding
+// the first and last sample of that range. Never throws; an empty or flat window gives no extrema.
 ExtremaResult find_extrema(const Signal& s, double reference, double from_s, double to_s,
                            const ExtremumOptions& options = {});
 

@@ -1,0 +1,144 @@
+#include "fqcheck/measure/oscillation_ratio.hpp"
+
+#include <fmt/format.h>
+
+#include <cmath>
+
+#include "detail.hpp"
+#include "fqcheck/measure/dutch_roll.hpp"
+#include "fqcheck/measure/metrics.hpp"
+
+namespace fqcheck::measure {
+namespace {
+
+Measurement ratio_impl(const Trace& trace, const OscillationRatioOptions& o, bool bank) {
+  const std::string_view id =
+      bank ? metric::bank_oscillation_ratio : metric::roll_rate_oscillation_ratio;
+  const std::string channel =
+      o.channel.empty() ? std::string(bank ? channels::bank : channels::roll_rate) : o.channel;
+  Provenance prov = detail::base(
+      bank ? "phi_osc/phi_av = (x1 - x2)/(x1 + x2) if zeta > 0.2, else (x1 + x3 - 2 x2)/(x1 + x3 "
+             "+ 2 x2); x = bank change from the pre-input value at its first peak, the "
+             "following minimum and the following peak after the impulse"
+           : "p_osc/p_av = (x1 - x2)/(x1 + x2) if zeta > 0.2, else (x1 + x3 - 2 x2)/(x1 + x3 + "
+             "2 x2); x = roll rate from the pre-input value at its first peak, the following "
+             "minimum and the following peak",
+      bank ? "MIL-F-8785C 3.3.2.3, 6.2.6 (phi_osc/phi_av), Figure 5"
+           : "thesis Ch. III eq 3-4, Fig 19; MIL-F-8785C 3.3.2.2.1, 6.2.6 (p_osc/p_av), Figure 4",
+      channel);
+  auto prep = prepare_signal(trace, channel, {bank ? Dimension::angle : Dimension::angular_rate},
+                             3);
+  if (!prep) return Measurement::indeterminate(std::string(id), "1", prep.reason, prov);
+  const Signal& s = *prep.signal;
+  auto fail = [&](std::string_view c, std::string_view w) {
+    return detail::fail(id, "1", c, w, prov);
+  };
+  if (o.damping_ratio && !std::isfinite(*o.damping_ratio)) {
+    return fail(reason::invalid_option, "damping_ratio must be finite");
+  }
+  auto x0 = o.pre_input_value_canonical_unit ? o.pre_input_value_canonical_unit
+                                             : value_at(s, o.input_start_s);
+  if (!x0 || !std::isfinite(*x0)) {
+    return fail(reason::window_outside_record, "input start outside the record");
+  }
+  const double d = direction_sign(o.direction);
+  detail::param(prov, "input_start_s", o.input_start_s);
+  detail::param(prov, fmt::format("pre_input_value_{}", s.unit), *x0);
+  const Signal u = detail::transformed(s, *x0, d);
+  prov.window_start_s = o.input_start_s;
+  prov.window_end_s = s.end_s();
+  auto ex = find_extrema(u, 0.0, o.input_start_s, s.end_s(), o.extrema);
+  detail::param(prov, fmt::format("hysteresis_{}", s.unit), ex.hysteresis);
+  if (!(ex.largest_excursion > 1e-9)) return fail(reason::no_response, "no response to the input");
+  if (bank) {
+    // phi-dot minima (staircase indicator)
+    Signal rate = u;
+    for (std::size_t i = 0; i + 1 < u.size(); ++i) {
+      rate.values[i] = (u.values[i + 1] - u.values[i]) / (u.time_s[i + 1] - u.time_s[i]);
+    }
+    if (u.size() >= 2) rate.values.back() = rate.values[u.size() - 2];
+    auto rex = find_extrema(rate, 0.0, o.input_start_s, s.end_s(), o.extrema);
+    double minima = 0;
+    for (const auto& e : rex.extrema) minima += e.kind == ExtremumKind::valley ? 1 : 0;
+    detail::param(prov, "bank_rate_minima", minima);
+  }
+  std::size_t i1 = 0;
+  while (i1 < ex.extrema.size() &&
+         !(ex.extrema[i1].kind == ExtremumKind::peak && ex.extrema[i1].deviation > 0)) {
+    ++i1;
+  }
+  if (i1 == ex.extrema.size()) {
+    prov.notes.push_back(bank ? "no oscillation: the bank angle has no peak after the input "
+                                "(monotonic); a wobble of the bank rate without a sign change is "
+                                "not counted (see bank_rate_minima)"
+                              : "no oscillation: the roll rate has no peak after the input "
+                                "(monotonic), no Dutch roll visible in p");
+    return Measurement::measured(std::string(id), 0.0, "1", prov);
+  }
+  const Extremum* e[3] = {&ex.extrema[i1], nullptr, nullptr};
+  if (i1 + 1 < ex.extrema.size()) e[1] = &ex.extrema[i1 + 1];
+  if (i1 + 2 < ex.extrema.size()) e[2] = &ex.extrema[i1 + 2];
+  const char* names[3] = {"x1 (first peak)", "x2 (first minimum)", "x3 (second peak)"};
+  for (int k = 0; k < 3; ++k) {
+    if (!e[k]) break;
+    if (e[k]->clipped) return fail(reason::clipped, fmt::format("{} is flat-topped", names[k]));
+    detail::point(prov, names[k], e[k]->time_s, e[k]->value / d + *x0, s.channel);
+    if (!e[k]->confirmed) {
+      prov.notes.push_back(fmt::format("{} is the last extremum of the record", names[k]));
+    }
+  }
+  if (!e[1]) return fail(reason::not_reached, "no minimum after the first peak in the record");
+  const double x1 = e[0]->value, x2 = e[1]->value;
+  const double x3 = e[2] ? e[2]->value : NAN;
+  double zeta = NAN;
+  if (o.damping_ratio) {
+    zeta = *o.damping_ratio;
+    prov.notes.push_back("formula chosen by the damping ratio given by the caller");
+  } else {
+    if (!e[2]) {
+      return fail(reason::not_reached,
+                  "third extremum not in the record and no damping ratio given to choose the "
+                  "formula");
+    }
+    const double tpr = (x3 - x2) / (x1 - x2);
+    zeta = damping_ratio_from_transient_peak_ratio(tpr);
+    detail::param(prov, "swing_ratio", tpr);
+    prov.notes.push_back(
+        "formula chosen by zeta measured from the trace's own oscillation: swing ratio "
+        "(x3 - x2)/(x1 - x2) as the half-cycle TPR");
+    if (!std::isfinite(zeta)) return fail(reason::no_oscillation, "swing ratio not positive");
+  }
+  detail::param(prov, "damping_ratio", zeta);
+  detail::param(prov, "formula_threshold_damping_ratio", o.formula_threshold_damping_ratio);
+  detail::param(prov, fmt::format("x1_{}", s.unit), x1);
+  detail::param(prov, fmt::format("x2_{}", s.unit), x2);
+  if (e[2]) detail::param(prov, fmt::format("x3_{}", s.unit), x3);
+  double value = NAN;
+  if (zeta > o.formula_threshold_damping_ratio) {
+    prov.notes.push_back("two-peak formula (zeta > threshold)");
+    value = (x1 - x2) / (x1 + x2);
+  } else {
+    if (!e[2]) return fail(reason::not_reached, "third extremum (x3) not in the record");
+    prov.notes.push_back("three-peak formula (zeta <= threshold)");
+    value = (x1 + x3 - 2 * x2) / (x1 + x3 + 2 * x2);
+  }
+  if (x2 < 0) prov.notes.push_back("the minimum x2 is of the opposite sign to x1");
+  if (!std::isfinite(value)) return fail(reason::no_oscillation, "denominator is zero");
+  return Measurement::measured(std::string(id), value, "1", prov);
+}
+
+}  // namespace
+
+Measurement measure_roll_rate_oscillation_ratio(const Trace& trace,
+                                                const OscillationRatioOptions& options) {
+  return detail::guarded(metric::roll_rate_oscillation_ratio, "1",
+                         [&] { return ratio_impl(trace, options, false); });
+}
+
+Measurement measure_bank_oscillation_ratio(const Trace& trace,
+                                           const OscillationRatioOptions& options) {
+  return detail::guarded(metric::bank_oscillation_ratio, "1",
+                         [&] { return ratio_impl(trace, options, true); });
+}
+
+}  // namespace fqcheck::measure

@@ -1,0 +1,125 @@
+#include "fqcheck/measure/oscillation_ratio.hpp"
+
+#include <catch2/catch.hpp>
+#include <cmath>
+
+#include "support.hpp"
+
+using namespace fqcheck;
+using namespace fqcheck::measure;
+
+TEST_CASE("published traces: POSC/PAV matches the program", "[oscillation_ratio]") {
+  // mc135-airframe.md 6.5: C1 0.1522, PA 0.8747 (three-peak form; Dutch-roll zeta 0.0106 and
+  // 0.035 from the printed mode data); 2 %.
+  struct Row {
+    const char* file;
+    double zeta;
+    double expected;
+  };
+  for (auto [file, zeta, expected] :
+       {Row{"mc135_cruise1_aileron_step_1deg.csv", 0.010615, 0.1522},
+        Row{"mc135_power_approach_aileron_step_1deg.csv", 0.0350074, 0.8747}}) {
+    auto tr = test::published_column(file, "p_deg_s", "p", "deg/s");
+    OscillationRatioOptions o;
+    o.damping_ratio = zeta;
+    o.pre_input_value_canonical_unit = 0.0;  // trim; the t = 0 row of p may be flagged
+    auto m = measure_roll_rate_oscillation_ratio(tr, o);
+    INFO(file << " " << m.reason);
+    REQUIRE(m.ok());
+    CHECK(m.value == Approx(expected).epsilon(0.02));
+    // without zeta: measured from the trace's own swings, same (three-peak) formula here
+    o.damping_ratio.reset();
+    auto m2 = measure_roll_rate_oscillation_ratio(tr, o);
+    REQUIRE(m2.ok());
+    CHECK(m2.value == Approx(expected).epsilon(0.02));
+  }
+}
+
+TEST_CASE("published Cruise 2: p3 beyond the legible record -> indeterminate",
+          "[oscillation_ratio]") {
+  // mc135-airframe.md 6.5: "p3 beyond the legible part" (p flagged from 7.8 s).
+  auto tr = test::published_column("mc135_cruise2_aileron_step_1deg.csv", "p_deg_s", "p", "deg/s");
+  OscillationRatioOptions o;
+  o.damping_ratio = -0.0043867;
+  o.pre_input_value_canonical_unit = 0.0;
+  auto m = measure_roll_rate_oscillation_ratio(tr, o);
+  CHECK_FALSE(m.ok());
+  CHECK(reason_code(m.reason) == reason::not_reached);
+  // the two-peak form needs only p1, p2 (and the spurious dip at 2.8 s must not be p2)
+  o.damping_ratio = 0.3;
+  auto m2 = measure_roll_rate_oscillation_ratio(tr, o);
+  REQUIRE(m2.ok());
+  const double q = 0.61 / 0.8578;
+  CHECK(m2.value == Approx((1 - q) / (1 + q)).epsilon(0.05));
+}
+
+namespace {
+struct Peaks {
+  double x1 = 0, x2 = 0, x3 = 0;
+};
+Peaks dense_peaks(const std::function<double(double)>& f, double t0, double t1) {
+  Peaks p;
+  int k = 0;
+  const double h = 1e-4;
+  for (double t = t0 + h; t < t1 && k < 3; t += h) {
+    const double a = f(t - h), b = f(t), c = f(t + h);
+    const bool mx = b > a && b >= c, mn = b < a && b <= c;
+    if (k == 0 && mx) p.x1 = b, ++k;
+    else if (k == 1 && mn) p.x2 = b, ++k;
+    else if (k == 2 && mx) p.x3 = b, ++k;
+  }
+  return p;
+}
+}  // namespace
+
+TEST_CASE("analytic roll responses: both formulas, threshold at 0.2", "[oscillation_ratio]") {
+  auto f = [](double t) { return t <= 0 ? 0.0 : 1 - std::exp(-1.5 * t) + 0.4 * std::exp(-0.08 * t) * std::sin(1.1 * t); };
+  auto pk = dense_peaks(f, 0, 30);
+  auto tr = test::make_trace(-1, 30, 25, {{"p", "deg/s", f}});
+  const std::vector<std::pair<double, double>> table = {
+      {0.1, (pk.x1 + pk.x3 - 2 * pk.x2) / (pk.x1 + pk.x3 + 2 * pk.x2)},
+      {0.2, (pk.x1 + pk.x3 - 2 * pk.x2) / (pk.x1 + pk.x3 + 2 * pk.x2)},  // exactly 0.2: 3-peak
+      {0.2000001, (pk.x1 - pk.x2) / (pk.x1 + pk.x2)},
+      {0.5, (pk.x1 - pk.x2) / (pk.x1 + pk.x2)}};
+  for (auto [zeta, expected] : table) {
+    OscillationRatioOptions o;
+    o.damping_ratio = zeta;
+    o.pre_input_value_canonical_unit = 0.0;  // trim; the t = 0 row of p may be flagged
+    auto m = measure_roll_rate_oscillation_ratio(tr, o);
+    INFO("zeta " << zeta);
+    REQUIRE(m.ok());
+    CHECK(m.value == Approx(expected).epsilon(1e-3));
+  }
+}
+
+TEST_CASE("monotonic roll rate gives 0 with a note; failure paths", "[oscillation_ratio]") {
+  auto mono = test::make_trace(-1, 10, 20, {{"p", "deg/s", [](double t) { return t < 0 ? 0 : 1 - std::exp(-2 * t); }}});
+  auto m = measure_roll_rate_oscillation_ratio(mono, {});
+  REQUIRE(m.ok());
+  CHECK(m.value == 0.0);
+  REQUIRE_FALSE(m.provenance.notes.empty());
+  // peak but record ends before the minimum
+  auto shortrec = test::make_trace(-1, 4, 20, {{"p", "deg/s", [](double t) { return t < 0 ? 0 : std::sin(0.8 * t); }}});
+  CHECK(reason_code(measure_roll_rate_oscillation_ratio(shortrec, {}).reason) == reason::not_reached);
+  auto flat = test::make_trace(0, 10, 20, {{"p", "deg/s", [](double) { return 0.5; }}});
+  CHECK(reason_code(measure_roll_rate_oscillation_ratio(flat, {}).reason) == reason::no_response);
+}
+
+TEST_CASE("bank oscillation ratio after an impulse", "[oscillation_ratio]") {
+  // phi = 10 (1 - e^{-2t}) + 1.5 e^{-0.1 t} sin(0.9 t): overshoot, drop-back, second rise
+  auto f = [](double t) { return t <= 0 ? 0.0 : 10 * (1 - std::exp(-2 * t)) + 1.5 * std::exp(-0.1 * t) * std::sin(0.9 * t); };
+  auto pk = dense_peaks(f, 0, 30);
+  auto tr = test::make_trace(-1, 30, 20, {{"phi", "deg", f}});
+  OscillationRatioOptions o;
+  o.damping_ratio = 0.1;
+  auto m = measure_bank_oscillation_ratio(tr, o);
+  REQUIRE(m.ok());
+  CHECK(m.metric == "bank_oscillation_ratio");
+  CHECK(m.value == Approx((pk.x1 + pk.x3 - 2 * pk.x2) / (pk.x1 + pk.x3 + 2 * pk.x2)).epsilon(1e-3));
+  // staircase: phi-dot wobbles without changing sign -> 0 with a note
+  auto g = [](double t) { return t <= 0 ? 0.0 : 10 * (1 - std::exp(-0.3 * t)) + 0.3 * std::sin(1.0 * t) * std::exp(-0.3 * t); };
+  auto ts = test::make_trace(-1, 8, 20, {{"phi", "deg", g}});
+  auto ms = measure_bank_oscillation_ratio(ts, o);
+  REQUIRE(ms.ok());
+  CHECK(ms.value == 0.0);
+}
