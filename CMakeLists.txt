@@ -40,7 +40,7 @@ endfunction()
 
 fqcheck_area(core     DEPS fmt::fmt)
 fqcheck_area(model    DEPS fqcheck::core Eigen3::Eigen)
-fqcheck_area(control  DEPS fqcheck::core Eigen3::Eigen)
+fqcheck_area(control  DEPS fqcheck::model Eigen3::Eigen)
 fqcheck_area(modal    DEPS fqcheck::model Eigen3::Eigen)
 fqcheck_area(sim      DEPS fqcheck::model fqcheck::control Boost::headers Eigen3::Eigen)
 fqcheck_area(measure  DEPS fqcheck::core)

@@ -18,6 +18,8 @@ function(fqcheck_area_tests area)
   # elsewhere does not break them; cross-area suites (golden, cli) link everything.
   if(TARGET fqcheck_${area})
     set(_lib fqcheck::${area})
+  elseif(area STREQUAL "golden")
+    set(_lib fqcheck::io fqcheck::measure fqcheck::modal)
   else()
     set(_lib fqcheck::fqcheck)
   endif()

@@ -36,7 +36,7 @@ std::string_view integrator_name(Integrator i);
 struct SimulationOptions {
   double sample_rate_hz = 100.0;
   Integrator integrator = Integrator::odeint_dopri5;
-  double absolute_tolerance = 1e-10;  // odeint, on states in rad, rad/s
+  double absolute_tolerance = 1e-14;  // odeint; block states can be tiny (canonical form)
   double relative_tolerance = 1e-10;
 };
 

@@ -1,0 +1,60 @@
+#include <catch2/catch.hpp>
+#include <cmath>
+
+#include "fqcheck/sim/simulate.hpp"
+
+using namespace fqcheck;
+
+namespace {
+// p' = -p + 2 da (rad), phi' = p; other states decoupled and at rest.
+ClosedLoopSystem first_order_roll() {
+  StateSpace s;
+  s.A = Eigen::MatrixXd::Zero(5, 5);
+  s.A(1, 1) = -1.0;
+  s.A(3, 1) = 1.0;
+  s.A(4, 2) = 1.0;
+  s.B = Eigen::MatrixXd::Zero(5, 2);
+  s.B(1, 0) = 2.0;
+  s.C = Eigen::MatrixXd::Zero(6, 5);
+  s.C.topRows(5).setIdentity();
+  s.D = Eigen::MatrixXd::Zero(6, 2);
+  s.states = {{"beta", "rad"}, {"p", "rad/s"}, {"r", "rad/s"}, {"phi", "rad"}, {"psi", "rad"}};
+  s.inputs = {{"delta_a", "rad"}, {"delta_r", "rad"}};
+  s.outputs = s.states;
+  s.outputs.push_back({"ay", "ft/s^2"});
+  return close_loop(s, {});
+}
+}  // namespace
+
+TEST_CASE("first-order roll: both integrators give the analytic step response", "[sim]") {
+  const auto sys = first_order_roll();
+  auto m = parse_maneuver_spec("aileron-step:1");
+  m.duration_s = 5.0;
+  for (auto integ : {Integrator::odeint_dopri5, Integrator::exact_piecewise_linear}) {
+    SimulationOptions o;
+    o.integrator = integ;
+    o.sample_rate_hz = 50.0;
+    const auto r = simulate(sys, m, o);
+    const auto& t = r.trace.time();
+    REQUIRE(t.size() == 251);
+    CHECK(t.back() == Approx(5.0));
+    const auto& p = r.trace.values("p");
+    const auto& phi = r.trace.values("phi");
+    for (std::size_t k = 0; k < t.size(); ++k) {
+      CHECK(p[k] == Approx(2.0 * (1.0 - std::exp(-t[k]))).margin(1e-8));
+      CHECK(phi[k] == Approx(2.0 * (t[k] - 1.0 + std::exp(-t[k]))).margin(1e-8));
+    }
+    CHECK(r.trace.channel("p").unit == "deg/s");
+    CHECK(r.trace.values("delta_a").front() == 1.0);  // right-continuous at the step
+  }
+}
+
+TEST_CASE("simulation options are validated", "[sim]") {
+  const auto sys = first_order_roll();
+  auto m = parse_maneuver_spec("aileron-step:1");
+  SimulationOptions o;
+  o.sample_rate_hz = 0.0;
+  CHECK_THROWS_AS(simulate(sys, m, o), std::invalid_argument);
+  m.duration_s = -1.0;
+  CHECK_THROWS_AS(simulate(sys, m), std::invalid_argument);
+}
