@@ -153,3 +153,121 @@ TEST_CASE("segmentation: a multi-maneuver record through CSV, conditioning, segm
   CHECK(spec.second_hold_s == Approx(0.9).margin(0.01));
   std::filesystem::remove(path);
 }
+
+namespace {
+Trace controls_only(const std::vector<std::pair<double, double>>& aileron, double duration_s,
+                    double dt = 0.05) {
+  std::vector<double> t, da;
+  for (int i = 0; i * dt <= duration_s + 1e-9; ++i) {
+    t.push_back(i * dt);
+    da.push_back(pwl(aileron, i * dt));
+  }
+  return Trace(t, {{"delta_a", "deg", da}});
+}
+}  // namespace
+
+TEST_CASE("segmentation: kinds and 8785C time origins, table-driven", "[flighttest][seg]") {
+  struct Row {
+    std::string label;
+    std::vector<std::pair<double, double>> aileron;
+    std::optional<ManeuverKind> kind;
+    double magnitude, start50, end50, origin;
+    bool held;
+  };
+  const std::vector<Row> rows{
+      // pulse: time zero at the middle (8785C [C-p81])
+      {"pulse", {{3.0, 0}, {3.2, 5}, {5.0, 5}, {5.2, 0}}, ManeuverKind::aileron_pulse, 5, 3.1, 5.1,
+       4.1, false},
+      // negative step held to the end of data
+      {"held step", {{2.0, 0}, {2.4, -6}}, ManeuverKind::aileron_step, -6, 2.2, 20.0, 2.2, true},
+      // a 3-s hold is a step, not a pulse (pulse_max_hold_s = 2.5)
+      {"removed step", {{2.0, 0}, {2.2, 2}, {5.0, 2}, {5.2, 0}}, ManeuverKind::aileron_step, 2,
+       2.1, 5.1, 2.1, false},
+      {"doublet", {{1.0, 0}, {1.1, -30}, {2.0, -30}, {2.2, 30}, {3.0, 30}, {3.1, 0}},
+       ManeuverKind::aileron_doublet, -30, 1.05, 3.05, 1.05, false},
+      // three lobes: reported, not classified
+      {"triplet", {{1.0, 0}, {1.1, 3}, {2.0, 3}, {2.1, -3}, {3.0, -3}, {3.1, 3}, {4.0, 3}, {4.1, 0}},
+       std::nullopt, 3, 1.05, 4.05, 1.05, false},
+  };
+  for (const auto& row : rows) {
+    INFO(row.label);
+    const auto r = segment_maneuvers(controls_only(row.aileron, 20.0));
+    INFO(segmentation_summary(r));
+    REQUIRE(r.segments.size() == 1);
+    const auto& s = r.segments[0];
+    CHECK(s.kind == row.kind);
+    CHECK(s.magnitude_deg == Approx(row.magnitude).margin(1e-9));
+    CHECK(s.input_start_s == Approx(row.start50).margin(1e-9));
+    CHECK(s.input_end_s == Approx(row.end50).margin(1e-9));
+    CHECK(s.time_origin_s == Approx(row.origin).margin(1e-9));
+    CHECK(s.held_to_end == row.held);
+  }
+}
+
+TEST_CASE("segmentation: gaps, quiet records and bad data", "[flighttest][seg]") {
+  // A gap inside the window makes the maneuver unusable.
+  const auto trace = controls_only({{3.0, 0}, {3.2, 5}, {5.0, 5}, {5.2, 0}}, 20.0);
+  SegmentationOptions o;
+  o.gaps = {DataGap{8.0, 9.0}};
+  auto r = segment_maneuvers(trace, o);
+  REQUIRE(r.segments.size() == 1);
+  CHECK_FALSE(r.segments[0].usable);
+  CHECK_THAT(r.segments[0].reason, Catch::Contains("gap"));
+  o.gaps = {DataGap{1.0, 2.0}};  // before the input: fine
+  CHECK(segment_maneuvers(trace, o).segments[0].usable);
+  // NaN in the control during the input.
+  std::vector<double> t, da;
+  for (int i = 0; i <= 200; ++i) {
+    t.push_back(i * 0.05);
+    da.push_back(i >= 60 && i < 100 ? (i == 70 ? std::nan("") : 4.0) : 0.0);
+  }
+  r = segment_maneuvers(Trace(t, {{"delta_a", "deg", da}}));
+  REQUIRE(r.segments.size() == 1);
+  CHECK_FALSE(r.segments[0].usable);
+  // A record that starts banked with controls free is a bank-and-release from its start.
+  std::vector<double> phi(t.size()), zero(t.size(), 0.0);
+  for (std::size_t i = 0; i < t.size(); ++i) phi[i] = 20.0 * std::exp(-t[i] / 30.0);
+  r = segment_maneuvers(Trace(t, {{"phi", "deg", phi}, {"p", "deg/s", zero}, {"delta_a", "deg", zero}}));
+  REQUIRE(r.segments.size() == 1);
+  CHECK(r.segments[0].kind == ManeuverKind::bank_release);
+  CHECK(r.segments[0].time_origin_s == 0.0);
+  CHECK(r.segments[0].initial_bank_deg == 20.0);
+  // Wings level and quiet: nothing.
+  CHECK(segment_maneuvers(Trace(t, {{"phi", "deg", zero}, {"delta_a", "deg", zero}})).segments.empty());
+  // Bad data: no throw, a note.
+  CHECK(segment_maneuvers(Trace()).segments.empty());
+  CHECK_FALSE(segment_maneuvers(Trace()).notes.empty());
+  CHECK(segment_maneuvers(Trace({0.0, 1.0, 0.5}, {{"delta_a", "deg", {0, 5, 5}}})).segments.empty());
+  CHECK_FALSE(segment_maneuvers(Trace(t, {{"phi", "deg", phi}})).notes.empty());  // no controls
+  // Total rudder without the SAS channel: noted.
+  const auto rr = segment_maneuvers(Trace(t, {{"delta_r", "deg", da}}));
+  CHECK_THAT(rr.notes.front(), Catch::Contains("total rudder"));
+}
+
+TEST_CASE("segmentation: segments named in a trace description", "[flighttest][seg]") {
+  const auto trace = controls_only({{3.0, 0}, {3.2, 5}, {5.0, 5}, {5.2, 0}, {12.0, 0}, {12.4, -2}},
+                                   20.0);
+  std::vector<io::DescribedSegment> described(3);
+  described[0].id = "pulse";
+  described[0].kind = ManeuverKind::aileron_pulse;
+  described[0].start_s = 0.0;
+  described[0].end_s = 10.0;
+  described[0].magnitude_deg = 5.0;
+  described[1].id = "step";
+  described[1].kind = ManeuverKind::aileron_step;
+  described[1].start_s = 10.0;
+  described[2].id = "nothing";
+  described[2].kind = ManeuverKind::rudder_doublet;
+  described[2].start_s = 0.0;
+  const auto segs = segments_from_description(trace, described);
+  REQUIRE(segs.size() == 3);
+  CHECK(segs[0].id == "pulse");
+  CHECK(segs[0].time_origin_s == Approx(4.1).margin(1e-9));
+  CHECK(segs[0].window_end_s == 10.0);
+  CHECK(segs[0].usable);
+  CHECK(segs[1].kind == ManeuverKind::aileron_step);
+  CHECK(segs[1].input_start_s == Approx(12.2).margin(1e-9));
+  CHECK(segs[1].magnitude_deg == Approx(-2.0).margin(1e-9));
+  CHECK_FALSE(segs[2].usable);  // no rudder channel
+  CHECK_THAT(segs[2].reason, Catch::Contains("no control channel"));
+}
