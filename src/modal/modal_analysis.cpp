@@ -1,20 +1,21 @@
 #include "fqcheck/modal/modal_analysis.hpp"
 
+#include <Eigen/Eigenvalues>
 #include <algorithm>
 #include <array>
 #include <cmath>
 #include <numbers>
 #include <stdexcept>
 
-#include <Eigen/Eigenvalues>
-
 namespace fqcheck::modal {
 namespace {
 
 void require_valid_system(const StateSpace& system) {
   const Eigen::MatrixXd& A = system.A;
-  if (A.rows() == 0 || A.cols() == 0) throw std::invalid_argument("analyze_modes: empty state matrix A");
-  if (A.rows() != A.cols()) throw std::invalid_argument("analyze_modes: state matrix A is not square");
+  if (A.rows() == 0 || A.cols() == 0)
+    throw std::invalid_argument("analyze_modes: empty state matrix A");
+  if (A.rows() != A.cols())
+    throw std::invalid_argument("analyze_modes: state matrix A is not square");
   if (!A.allFinite()) throw std::invalid_argument("analyze_modes: non-finite entry in A");
   if (static_cast<Eigen::Index>(system.states.size()) != A.rows()) {
     throw std::invalid_argument("analyze_modes: number of state names differs from the size of A");
@@ -57,14 +58,22 @@ void fill_mode_numbers(Mode& mode, std::complex<double> lambda, double zero_thre
 
 std::string_view mode_kind_name(ModeKind kind) {
   switch (kind) {
-    case ModeKind::dutch_roll: return "dutch_roll";
-    case ModeKind::coupled_oscillatory: return "coupled_oscillatory";
-    case ModeKind::roll: return "roll";
-    case ModeKind::spiral: return "spiral";
-    case ModeKind::heading: return "heading";
-    case ModeKind::augmentation_real: return "augmentation_real";
-    case ModeKind::augmentation_oscillatory: return "augmentation_oscillatory";
-    case ModeKind::unidentified: return "unidentified";
+    case ModeKind::dutch_roll:
+      return "dutch_roll";
+    case ModeKind::coupled_oscillatory:
+      return "coupled_oscillatory";
+    case ModeKind::roll:
+      return "roll";
+    case ModeKind::spiral:
+      return "spiral";
+    case ModeKind::heading:
+      return "heading";
+    case ModeKind::augmentation_real:
+      return "augmentation_real";
+    case ModeKind::augmentation_oscillatory:
+      return "augmentation_oscillatory";
+    case ModeKind::unidentified:
+      return "unidentified";
   }
   return "unidentified";
 }
@@ -73,7 +82,8 @@ ModalAnalysis analyze_modes(const StateSpace& system, const ModeIdentificationOp
   require_valid_system(system);
   const Eigen::MatrixXd& A = system.A;
   const Eigen::Index n = A.rows();
-  const double zero_threshold = options.zero_tolerance * std::max(1.0, A.cwiseAbs().colwise().sum().maxCoeff());
+  const double zero_threshold =
+      options.zero_tolerance * std::max(1.0, A.cwiseAbs().colwise().sum().maxCoeff());
 
   Eigen::EigenSolver<Eigen::MatrixXd> solver(A, /*computeEigenvectors=*/true);
   if (solver.info() != Eigen::Success) {
@@ -108,7 +118,8 @@ ModalAnalysis analyze_modes(const StateSpace& system, const ModeIdentificationOp
     double total = 0.0;
     for (Eigen::Index k = 0; k < n; ++k) total += std::abs(P(k, i));
     for (Eigen::Index k = 0; k < n; ++k) {
-      mode.participation[static_cast<std::size_t>(k)] = total > 0.0 ? std::abs(P(k, i)) / total : 0.0;
+      mode.participation[static_cast<std::size_t>(k)] =
+          total > 0.0 ? std::abs(P(k, i)) / total : 0.0;
       if (is_airframe_state(system.states[static_cast<std::size_t>(k)].name)) {
         mode.airframe_participation += mode.participation[static_cast<std::size_t>(k)];
       }
@@ -125,7 +136,9 @@ ModalAnalysis analyze_modes(const StateSpace& system, const ModeIdentificationOp
   });
 
   // Identification (see header).
-  auto share = [&](const Mode& m, std::string_view name) { return participation_of(m, system, name); };
+  auto share = [&](const Mode& m, std::string_view name) {
+    return participation_of(m, system, name);
+  };
   std::optional<std::size_t> heading, dutch_roll, roll, spiral;
   double best_heading = -1.0, best_dutch_roll = -1.0, best_roll = -1.0;
   for (std::size_t i = 0; i < result.modes.size(); ++i) {
@@ -152,8 +165,10 @@ ModalAnalysis analyze_modes(const StateSpace& system, const ModeIdentificationOp
     if (m.oscillatory) {
       m.kind = ModeKind::coupled_oscillatory;
       const double score = share(m, "beta") + share(m, "r");
-      if (system.state_index("beta") && m.natural_frequency_rad_s <= options.max_dutch_roll_natural_frequency_rad_s &&
-          m.damping_ratio.value_or(1.0) <= options.max_dutch_roll_damping_ratio && score > best_dutch_roll) {
+      if (system.state_index("beta") &&
+          m.natural_frequency_rad_s <= options.max_dutch_roll_natural_frequency_rad_s &&
+          m.damping_ratio.value_or(1.0) <= options.max_dutch_roll_damping_ratio &&
+          score > best_dutch_roll) {
         best_dutch_roll = score;
         dutch_roll = i;
       }
@@ -176,11 +191,12 @@ ModalAnalysis analyze_modes(const StateSpace& system, const ModeIdentificationOp
   }
   for (std::size_t i = 0; i < result.modes.size(); ++i) {
     const Mode& m = result.modes[i];
-    if (m.kind != ModeKind::unidentified || m.oscillatory || m.natural_frequency_rad_s <= zero_threshold ||
-        (roll && i == *roll)) {
+    if (m.kind != ModeKind::unidentified || m.oscillatory ||
+        m.natural_frequency_rad_s <= zero_threshold || (roll && i == *roll)) {
       continue;
     }
-    if (!spiral || m.natural_frequency_rad_s < result.modes[*spiral].natural_frequency_rad_s) spiral = i;
+    if (!spiral || m.natural_frequency_rad_s < result.modes[*spiral].natural_frequency_rad_s)
+      spiral = i;
   }
   if (spiral) {
     const Mode& m = result.modes[*spiral];
@@ -200,13 +216,15 @@ ModalAnalysis analyze_modes(const StateSpace& system, const ModeIdentificationOp
     // phi from the phi state, else from p = lambda phi.
     const std::optional<double> phi_amplitude =
         phi ? std::optional<double>(std::abs(m.eigenvector(*phi)))
-            : (p ? std::optional<double>(std::abs(m.eigenvector(*p)) / m.natural_frequency_rad_s) : std::nullopt);
+            : (p ? std::optional<double>(std::abs(m.eigenvector(*p)) / m.natural_frequency_rad_s)
+                 : std::nullopt);
     if (phi_amplitude && beta_amplitude > 0.0) {
       m.phi_to_beta_ratio = *phi_amplitude / beta_amplitude;
       m.omega_n_squared_phi_to_beta_rad2_s2 =
           m.natural_frequency_rad_s * m.natural_frequency_rad_s * *m.phi_to_beta_ratio;
     } else {
-      result.notes.push_back("Dutch roll: no sideslip or bank-angle component, |phi/beta| indeterminate");
+      result.notes.push_back(
+          "Dutch roll: no sideslip or bank-angle component, |phi/beta| indeterminate");
     }
   }
   result.dutch_roll = dutch_roll;

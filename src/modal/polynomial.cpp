@@ -1,17 +1,17 @@
 #include "fqcheck/modal/polynomial.hpp"
 
+#include <Eigen/Eigenvalues>
 #include <algorithm>
 #include <cmath>
 #include <stdexcept>
-
-#include <Eigen/Eigenvalues>
 
 namespace fqcheck::modal {
 namespace {
 
 void require_finite(const Polynomial& p, const char* what) {
   for (double c : p) {
-    if (!std::isfinite(c)) throw std::invalid_argument(std::string(what) + ": non-finite coefficient");
+    if (!std::isfinite(c))
+      throw std::invalid_argument(std::string(what) + ": non-finite coefficient");
   }
 }
 
@@ -141,7 +141,8 @@ double evaluate_polynomial(const Polynomial& p, double s) {
 std::vector<Complex> polynomial_roots(const Polynomial& p_in) {
   require_finite(p_in, "polynomial_roots");
   Polynomial p = trim_leading_zeros(p_in);
-  if (p.empty()) throw std::invalid_argument("polynomial_roots: zero polynomial has no finite root set");
+  if (p.empty())
+    throw std::invalid_argument("polynomial_roots: zero polynomial has no finite root set");
   std::vector<Complex> roots;
   while (p.size() > 1 && p.back() == 0.0) {  // exact roots at s = 0
     p.pop_back();
@@ -150,7 +151,8 @@ std::vector<Complex> polynomial_roots(const Polynomial& p_in) {
   const Eigen::Index n = static_cast<Eigen::Index>(p.size()) - 1;
   if (n >= 1) {
     Eigen::MatrixXd companion = Eigen::MatrixXd::Zero(n, n);
-    for (Eigen::Index j = 0; j < n; ++j) companion(0, j) = -p[static_cast<std::size_t>(j + 1)] / p[0];
+    for (Eigen::Index j = 0; j < n; ++j)
+      companion(0, j) = -p[static_cast<std::size_t>(j + 1)] / p[0];
     for (Eigen::Index i = 1; i < n; ++i) companion(i, i - 1) = 1.0;
     balance(companion);
     Eigen::EigenSolver<Eigen::MatrixXd> solver(companion, /*computeEigenvectors=*/false);
@@ -171,7 +173,8 @@ std::vector<Complex> polynomial_roots(const Polynomial& p_in) {
       }
     }
     if (roots.size() != static_cast<std::size_t>(polynomial_degree(p_in))) {
-      throw std::runtime_error("polynomial_roots: unpaired complex eigenvalue of the companion matrix");
+      throw std::runtime_error(
+          "polynomial_roots: unpaired complex eigenvalue of the companion matrix");
     }
   }
   std::sort(roots.begin(), roots.end(), [](const Complex& a, const Complex& b) {
@@ -203,9 +206,12 @@ Polynomial polynomial_from_roots(const std::vector<Complex>& roots, double leadi
 }
 
 Polynomial characteristic_polynomial(const Eigen::MatrixXd& A) {
-  if (A.rows() == 0 || A.cols() == 0) throw std::invalid_argument("characteristic_polynomial: empty matrix");
-  if (A.rows() != A.cols()) throw std::invalid_argument("characteristic_polynomial: matrix is not square");
-  if (!A.allFinite()) throw std::invalid_argument("characteristic_polynomial: non-finite matrix entry");
+  if (A.rows() == 0 || A.cols() == 0)
+    throw std::invalid_argument("characteristic_polynomial: empty matrix");
+  if (A.rows() != A.cols())
+    throw std::invalid_argument("characteristic_polynomial: matrix is not square");
+  if (!A.allFinite())
+    throw std::invalid_argument("characteristic_polynomial: non-finite matrix entry");
   const Eigen::Index n = A.rows();
   Eigen::MatrixXd H = A;
   if (n > 2) H = Eigen::HessenbergDecomposition<Eigen::MatrixXd>(A).matrixH();
@@ -213,13 +219,15 @@ Polynomial characteristic_polynomial(const Eigen::MatrixXd& A) {
   auto h = [&H](Eigen::Index row, Eigen::Index col) { return H(row - 1, col - 1); };
   std::vector<Polynomial> leading{Polynomial{1.0}};  // det(sI - H_i), H_i leading i x i block
   for (Eigen::Index i = 1; i <= n; ++i) {
-    Polynomial next = multiply_polynomials({1.0, -h(i, i)}, leading[static_cast<std::size_t>(i - 1)]);
+    Polynomial next =
+        multiply_polynomials({1.0, -h(i, i)}, leading[static_cast<std::size_t>(i - 1)]);
     double subdiagonal_product = 1.0;
     for (Eigen::Index m = 1; m <= i - 1; ++m) {
       subdiagonal_product *= h(i - m + 1, i - m);
       const double factor = h(i - m, i) * subdiagonal_product;
       if (factor != 0.0) {
-        next = subtract_polynomials(next, scale_polynomial(leading[static_cast<std::size_t>(i - m - 1)], factor));
+        next = subtract_polynomials(
+            next, scale_polynomial(leading[static_cast<std::size_t>(i - m - 1)], factor));
       }
     }
     leading.push_back(next);

@@ -7,8 +7,10 @@ namespace fqcheck::modal {
 namespace {
 
 void require_valid_system(const StateSpace& s) {
-  if (s.A.rows() == 0 || s.A.cols() == 0) throw std::invalid_argument("transfer_function: empty state matrix A");
-  if (s.A.rows() != s.A.cols()) throw std::invalid_argument("transfer_function: state matrix A is not square");
+  if (s.A.rows() == 0 || s.A.cols() == 0)
+    throw std::invalid_argument("transfer_function: empty state matrix A");
+  if (s.A.rows() != s.A.cols())
+    throw std::invalid_argument("transfer_function: state matrix A is not square");
   const Eigen::Index n = s.A.rows();
   if (s.B.rows() != n || s.C.cols() != n || s.D.rows() != s.C.rows() || s.D.cols() != s.B.cols()) {
     throw std::invalid_argument("transfer_function: inconsistent A, B, C, D dimensions");
@@ -26,7 +28,8 @@ std::size_t count_origin_roots(const std::vector<Complex>& roots, double toleran
 
 // Removes `count` roots of smallest magnitude that lie at the origin, and `count` trailing
 // (near-zero) coefficients, i.e. divides by s^count.
-void remove_origin_factors(Polynomial& p, std::vector<Complex>& roots, std::size_t count, double tolerance) {
+void remove_origin_factors(Polynomial& p, std::vector<Complex>& roots, std::size_t count,
+                           double tolerance) {
   for (std::size_t k = 0; k < count; ++k) {
     p.pop_back();
     for (auto it = roots.begin(); it != roots.end(); ++it) {
@@ -40,7 +43,8 @@ void remove_origin_factors(Polynomial& p, std::vector<Complex>& roots, std::size
 
 }  // namespace
 
-TransferFunction transfer_function(const StateSpace& system, Eigen::Index input_index, Eigen::Index output_index,
+TransferFunction transfer_function(const StateSpace& system, Eigen::Index input_index,
+                                   Eigen::Index output_index,
                                    const TransferFunctionOptions& options) {
   require_valid_system(system);
   if (input_index < 0 || input_index >= system.B.cols()) {
@@ -60,7 +64,8 @@ TransferFunction transfer_function(const StateSpace& system, Eigen::Index input_
   const auto out = static_cast<std::size_t>(output_index);
   tf.input = in < system.inputs.size() ? system.inputs[in].name : "u" + std::to_string(input_index);
   tf.input_unit = in < system.inputs.size() ? system.inputs[in].unit : "";
-  tf.output = out < system.outputs.size() ? system.outputs[out].name : "y" + std::to_string(output_index);
+  tf.output =
+      out < system.outputs.size() ? system.outputs[out].name : "y" + std::to_string(output_index);
   tf.output_unit = out < system.outputs.size() ? system.outputs[out].unit : "";
   tf.denominator = characteristic_polynomial(A);
   tf.poles = polynomial_roots(tf.denominator);
@@ -112,7 +117,8 @@ TransferFunction transfer_function(const StateSpace& system, Eigen::Index input_
   tf.zeros = polynomial_roots(numerator);
 
   if (options.cancel_common_origin_roots) {
-    const double tolerance = options.origin_tolerance * std::max(1.0, A.cwiseAbs().colwise().sum().maxCoeff());
+    const double tolerance =
+        options.origin_tolerance * std::max(1.0, A.cwiseAbs().colwise().sum().maxCoeff());
     const std::size_t common =
         std::min(count_origin_roots(tf.zeros, tolerance), count_origin_roots(tf.poles, tolerance));
     remove_origin_factors(tf.numerator, tf.zeros, common, tolerance);
@@ -123,11 +129,16 @@ TransferFunction transfer_function(const StateSpace& system, Eigen::Index input_
 }
 
 TransferFunction transfer_function(const StateSpace& system, std::string_view input_name,
-                                   std::string_view output_name, const TransferFunctionOptions& options) {
+                                   std::string_view output_name,
+                                   const TransferFunctionOptions& options) {
   const auto input = system.input_index(input_name);
-  if (!input) throw std::invalid_argument("transfer_function: unknown input '" + std::string(input_name) + "'");
+  if (!input)
+    throw std::invalid_argument("transfer_function: unknown input '" + std::string(input_name) +
+                                "'");
   const auto output = system.output_index(output_name);
-  if (!output) throw std::invalid_argument("transfer_function: unknown output '" + std::string(output_name) + "'");
+  if (!output)
+    throw std::invalid_argument("transfer_function: unknown output '" + std::string(output_name) +
+                                "'");
   return transfer_function(system, *input, *output, options);
 }
 

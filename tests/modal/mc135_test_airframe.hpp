@@ -30,22 +30,23 @@ inline constexpr double gravity_ft_s2 = 32.17;
 
 // mc135-airframe.md section 5.1 (per radian) and section 3 (U0, theta0).
 inline PrimedDerivatives cruise1() {
-  return {726.5, 0.0,       -41.686,  -1.3365,   2.6205,   0.0,       16.674,
-          -2.5290, -0.0022545, -0.46555, 0.25704, 0.72767, 0.32879,
-          0.72048, 0.011222,  -0.019710, -0.11424, -0.024574, -0.52399};
+  return {726.5,    0.0,        -41.686,  -1.3365,   2.6205,  0.0,     16.674,
+          -2.5290,  -0.0022545, -0.46555, 0.25704,   0.72767, 0.32879, 0.72048,
+          0.011222, -0.019710,  -0.11424, -0.024574, -0.52399};
 }
 inline PrimedDerivatives cruise2() {
-  return {660.0, 0.0,  -62.413,  -1.5832,   3.2036,   0.0,      18.724,
-          -3.1626, 0.0, -0.63351, 0.33470, 0.70893, 0.36803,
-          0.86439, 0.0, -0.074098, -0.16013, 0.039882, -0.83824};
+  return {660.0,   0.0,       -62.413,  -1.5832,  3.2036,  0.0,     18.724,
+          -3.1626, 0.0,       -0.63351, 0.33470,  0.70893, 0.36803, 0.86439,
+          0.0,     -0.074098, -0.16013, 0.039882, -0.83824};
 }
 inline PrimedDerivatives power_approach() {
-  return {275.0, -3.0,      -35.159,  -2.2934,   4.2763,   0.0,        10.548,
-          -1.6574, -0.0014814, -0.89833, 0.60983, 1.4337, 0.15287,
-          0.28975, 0.016275,  -0.099367, -0.17066, -0.0074688, -0.33557};
+  return {275.0,    -3.0,       -35.159,  -2.2934,    4.2763,  0.0,     10.548,
+          -1.6574,  -0.0014814, -0.89833, 0.60983,    1.4337,  0.15287, 0.28975,
+          0.016275, -0.099367,  -0.17066, -0.0074688, -0.33557};
 }
 
-inline fqcheck::StateSpace build_airframe(const PrimedDerivatives& d, double accelerometer_station_ft = 0.0) {
+inline fqcheck::StateSpace build_airframe(const PrimedDerivatives& d,
+                                          double accelerometer_station_ft = 0.0) {
   const double U = d.speed_ft_s;
   const double theta0 = d.theta0_deg * std::numbers::pi / 180.0;
   Eigen::RowVectorXd beta_row(5), beta_input(2);

@@ -1,10 +1,8 @@
-#include "fqcheck/modal/modal_analysis.hpp"
-
 #include <catch2/catch.hpp>
-
 #include <cmath>
 #include <numbers>
 
+#include "fqcheck/modal/modal_analysis.hpp"
 #include "fqcheck/modal/polynomial.hpp"
 #include "mc135_test_airframe.hpp"
 #include "yaw_damper_test_loop.hpp"
@@ -13,7 +11,9 @@ using namespace fqcheck::modal;
 
 namespace {
 
-double relative_error(double actual, double expected) { return std::abs(actual - expected) / std::abs(expected); }
+double relative_error(double actual, double expected) {
+  return std::abs(actual - expected) / std::abs(expected);
+}
 
 const Mode& require_mode(const ModalAnalysis& analysis, const std::optional<std::size_t>& index) {
   REQUIRE(index.has_value());
@@ -21,7 +21,8 @@ const Mode& require_mode(const ModalAnalysis& analysis, const std::optional<std:
 }
 
 // |N(lambda)| for a numerator given as gain and roots (plus `origin_factors` factors s).
-double numerator_magnitude(double gain, const std::vector<Complex>& roots, int origin_factors, Complex lambda) {
+double numerator_magnitude(double gain, const std::vector<Complex>& roots, int origin_factors,
+                           Complex lambda) {
   Complex value = gain;
   for (const Complex& z : roots) value *= lambda - z;
   for (int k = 0; k < origin_factors; ++k) value *= lambda;
@@ -36,8 +37,8 @@ TEST_CASE("synthetic decoupled system: analytic mode numbers and labels", "[moda
   const double wn = 1.5, zeta = 0.2;
   fqcheck::StateSpace s;
   s.A = Eigen::MatrixXd::Zero(5, 5);
-  s.A(0, 2) = 1.0;                // beta' = r
-  s.A(2, 0) = -wn * wn;           // r' = -wn^2 beta - 2 zeta wn r
+  s.A(0, 2) = 1.0;       // beta' = r
+  s.A(2, 0) = -wn * wn;  // r' = -wn^2 beta - 2 zeta wn r
   s.A(2, 2) = -2.0 * zeta * wn;
   s.A(1, 1) = -3.0;
   s.A(3, 1) = 1.0;
@@ -53,7 +54,8 @@ TEST_CASE("synthetic decoupled system: analytic mode numbers and labels", "[moda
   CHECK(dr.natural_frequency_rad_s == Approx(wn).epsilon(1e-12));
   CHECK(*dr.damping_ratio == Approx(zeta).epsilon(1e-12));
   CHECK(dr.damped_frequency_rad_s == Approx(wn * std::sqrt(1 - zeta * zeta)).epsilon(1e-12));
-  CHECK(*dr.period_s == Approx(2 * std::numbers::pi / (wn * std::sqrt(1 - zeta * zeta))).epsilon(1e-12));
+  CHECK(*dr.period_s ==
+        Approx(2 * std::numbers::pi / (wn * std::sqrt(1 - zeta * zeta))).epsilon(1e-12));
   CHECK(*dr.time_to_half_s == Approx(std::numbers::ln2 / (zeta * wn)).epsilon(1e-12));
   CHECK_FALSE(dr.time_to_double_s.has_value());
   CHECK(*dr.phi_to_beta_ratio == Approx(0.0).margin(1e-12));  // decoupled: no bank angle
@@ -105,18 +107,19 @@ struct PublishedModes {
   double zdr_tolerance;  // relative
 };
 
-TEST_CASE("MC-135 airframe modes against the published Appendix D roots", "[modal][modes][golden]") {
+TEST_CASE("MC-135 airframe modes against the published Appendix D roots",
+          "[modal][modes][golden]") {
   const std::vector<PublishedModes> cases{
       // C1: TR and TS prints damaged; 1/root of the published roots used instead.
-      {"Cruise 1", mc135_test::cruise1(), -0.00945, 0.8901, -0.6201, -0.00935, 0.010615, 0.890176, 0.890125,
-       1.0 / 0.6201, 1.0 / 0.00935, 7.0588, 73.352, 1e-3},
+      {"Cruise 1", mc135_test::cruise1(), -0.00945, 0.8901, -0.6201, -0.00935, 0.010615, 0.890176,
+       0.890125, 1.0 / 0.6201, 1.0 / 0.00935, 7.0588, 73.352, 1e-3},
       // C2: sigma = +0.0045 is tiny; the published ZDR and time to double are reproduced to
       // 1.4e-3 relative (6e-6 absolute in zeta; the reference's own reconstruction shows the
       // same 1.1e-3), so these two get 2e-3.
-      {"Cruise 2", mc135_test::cruise2(), 0.004499, 1.02562, -0.88586, -0.011356, -0.0043867, 1.02563, 1.02562,
-       1.12885, 88.0568, 6.1262, 154.06, 2e-3},
-      {"Power Approach", mc135_test::power_approach(), -0.02595, 0.7407, -1.13695, -0.02402, 0.0350074, 0.741179,
-       0.740728, 0.879544, 41.6320, 8.4825, 26.714, 1e-3},
+      {"Cruise 2", mc135_test::cruise2(), 0.004499, 1.02562, -0.88586, -0.011356, -0.0043867,
+       1.02563, 1.02562, 1.12885, 88.0568, 6.1262, 154.06, 2e-3},
+      {"Power Approach", mc135_test::power_approach(), -0.02595, 0.7407, -1.13695, -0.02402,
+       0.0350074, 0.741179, 0.740728, 0.879544, 41.6320, 8.4825, 26.714, 1e-3},
   };
   for (const PublishedModes& c : cases) {
     SECTION(c.name) {
@@ -149,7 +152,8 @@ TEST_CASE("MC-135 airframe modes against the published Appendix D roots", "[moda
   }
 }
 
-TEST_CASE("MC-135 characteristic quartic coefficients (Appendix D B, C, D, E)", "[modal][modes][golden]") {
+TEST_CASE("MC-135 characteristic quartic coefficients (Appendix D B, C, D, E)",
+          "[modal][modes][golden]") {
   struct Quartic {
     const char* name;
     mc135_test::PrimedDerivatives derivatives;
@@ -175,8 +179,9 @@ TEST_CASE("MC-135 characteristic quartic coefficients (Appendix D B, C, D, E)", 
   }
 }
 
-TEST_CASE("Dutch-roll |phi/beta| equals the ratio of the published numerators at the published root",
-          "[modal][modes][golden]") {
+TEST_CASE(
+    "Dutch-roll |phi/beta| equals the ratio of the published numerators at the published root",
+    "[modal][modes][golden]") {
   // Independent route: the residues of phi/delta_r and beta/delta_r at the Dutch-roll pole
   // are in the ratio of the eigenvector components, so |phi/beta| = |N_phi(l)| / |N_beta(l)|
   // with the published gains and roots (reference 6.3) and the published root l (6.1).
@@ -191,41 +196,65 @@ TEST_CASE("Dutch-roll |phi/beta| equals the ratio of the published numerators at
     std::vector<Complex> beta_roots;
   };
   const std::vector<Case> cases{
-      {"Cruise 1", mc135_test::cruise1(), {-0.00945, 0.890125}, 0.3287, {2.03758, -1.63073}, 1, 0.02295,
+      {"Cruise 1",
+       mc135_test::cruise1(),
+       {-0.00945, 0.890125},
+       0.3287,
+       {2.03758, -1.63073},
+       1,
+       0.02295,
        {0.0156959, -0.523755, -22.7905}},
-      {"Cruise 2", mc135_test::cruise2(), {0.004499, 1.02562}, 0.3680, {2.9299, -2.17826}, 1, 0.02837,
+      {"Cruise 2",
+       mc135_test::cruise2(),
+       {0.004499, 1.02562},
+       0.3680,
+       {2.9299, -2.17826},
+       1,
+       0.02837,
        {0.01821, -0.7094, -29.4713}},
       // PA: phi/delta_r has the root -0.005919 instead of 0, so no s factor was cancelled.
-      {"Power Approach", mc135_test::power_approach(), {-0.02595, 0.740728}, 0.1528,
-       {-0.00591861, 2.721, -1.27353}, 0, 0.03836, {0.0524, -1.09288, -8.607}},
+      {"Power Approach",
+       mc135_test::power_approach(),
+       {-0.02595, 0.740728},
+       0.1528,
+       {-0.00591861, 2.721, -1.27353},
+       0,
+       0.03836,
+       {0.0524, -1.09288, -8.607}},
   };
   for (const Case& c : cases) {
     SECTION(c.name) {
       const ModalAnalysis a = analyze_modes(mc135_test::build_airframe(c.derivatives));
       const Mode& dr = require_mode(a, a.dutch_roll);
-      const double expected = numerator_magnitude(c.phi_gain, c.phi_roots, c.phi_origin_factors, c.lambda) /
-                              numerator_magnitude(c.beta_gain, c.beta_roots, 1, c.lambda);
+      const double expected =
+          numerator_magnitude(c.phi_gain, c.phi_roots, c.phi_origin_factors, c.lambda) /
+          numerator_magnitude(c.beta_gain, c.beta_roots, 1, c.lambda);
       INFO("eigenvector " << *dr.phi_to_beta_ratio << ", published numerators " << expected);
       CHECK(relative_error(*dr.phi_to_beta_ratio, expected) < 5e-3);
-      CHECK(*dr.omega_n_squared_phi_to_beta_rad2_s2 ==
-            Approx(dr.natural_frequency_rad_s * dr.natural_frequency_rad_s * *dr.phi_to_beta_ratio));
+      CHECK(
+          *dr.omega_n_squared_phi_to_beta_rad2_s2 ==
+          Approx(dr.natural_frequency_rad_s * dr.natural_frequency_rad_s * *dr.phi_to_beta_ratio));
       // far below the 20 (rad/s)^2 of MIL-F-8785C Table VI (reference 6.5 note)
       CHECK(*dr.omega_n_squared_phi_to_beta_rad2_s2 < 20.0);
     }
   }
 }
 
-TEST_CASE("MC-135 yaw damper closed loop: two pairs near the Dutch roll, augmentation modes labelled",
-          "[modal][modes][augmentation]") {
+TEST_CASE(
+    "MC-135 yaw damper closed loop: two pairs near the Dutch roll, augmentation modes labelled",
+    "[modal][modes][augmentation]") {
   SECTION("Cruise 1, K_F = .219: thesis eq 2-22 roots") {
-    const ModalAnalysis a = analyze_modes(mc135_test::yaw_damper_closed_loop(mc135_test::cruise1(), 0.219));
+    const ModalAnalysis a =
+        analyze_modes(mc135_test::yaw_damper_closed_loop(mc135_test::cruise1(), 0.219));
     REQUIRE(a.modes.size() == 9);
     // eq 2-22 (thesis rounding): -.3 +- j.7 the Dutch roll, -.605 +- j.768 the roll/filter pair.
     const Mode& dr = require_mode(a, a.dutch_roll);
     CHECK(std::abs(dr.eigenvalue() - Complex(-0.3, 0.7)) / std::abs(Complex(-0.3, 0.7)) < 0.02);
     const Mode* coupled = find_mode(a, ModeKind::coupled_oscillatory);
     REQUIRE(coupled != nullptr);
-    CHECK(std::abs(coupled->eigenvalue() - Complex(-0.605, 0.768)) / std::abs(Complex(-0.605, 0.768)) < 0.02);
+    CHECK(std::abs(coupled->eigenvalue() - Complex(-0.605, 0.768)) /
+              std::abs(Complex(-0.605, 0.768)) <
+          0.02);
     const Mode& roll = require_mode(a, a.roll);
     CHECK(relative_error(roll.real_part_per_s, -0.74) < 0.02);
     // thesis prints -.009 (the open-loop value); the printed eq 2-18 itself gives -0.007
@@ -256,10 +285,12 @@ TEST_CASE("MC-135 yaw damper closed loop: two pairs near the Dutch roll, augment
     };
     for (const Case& c : {Case{mc135_test::cruise2(), 0.219, 0.715, 0.468, 1.360, 0.443},
                           Case{mc135_test::power_approach(), 0.322, 0.624, 0.227, 1.151, 0.738}}) {
-      const ModalAnalysis a = analyze_modes(mc135_test::yaw_damper_closed_loop(c.derivatives, c.flap_switch_gain));
+      const ModalAnalysis a =
+          analyze_modes(mc135_test::yaw_damper_closed_loop(c.derivatives, c.flap_switch_gain));
       std::vector<const Mode*> pairs;
       for (const Mode& m : a.modes) {
-        if (m.kind == ModeKind::dutch_roll || m.kind == ModeKind::coupled_oscillatory) pairs.push_back(&m);
+        if (m.kind == ModeKind::dutch_roll || m.kind == ModeKind::coupled_oscillatory)
+          pairs.push_back(&m);
       }
       REQUIRE(pairs.size() == 2);
       REQUIRE(a.dutch_roll.has_value());
@@ -287,7 +318,8 @@ TEST_CASE("modal analysis failure paths throw std::invalid_argument", "[modal][m
   CHECK_THROWS_AS(analyze_modes(wrong_names), std::invalid_argument);
 }
 
-TEST_CASE("defective state matrix: participation from eigenvector magnitudes, with a note", "[modal][modes]") {
+TEST_CASE("defective state matrix: participation from eigenvector magnitudes, with a note",
+          "[modal][modes]") {
   fqcheck::StateSpace s;
   s.A = Eigen::MatrixXd::Zero(2, 2);
   s.A(1, 0) = 1.0;  // phi' = p, p' = 0: Jordan block at 0

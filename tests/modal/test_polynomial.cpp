@@ -1,11 +1,9 @@
-#include "fqcheck/modal/polynomial.hpp"
-
+#include <Eigen/Eigenvalues>
 #include <catch2/catch.hpp>
-
 #include <cmath>
 #include <limits>
 
-#include <Eigen/Eigenvalues>
+#include "fqcheck/modal/polynomial.hpp"
 
 using namespace fqcheck::modal;
 
@@ -18,7 +16,8 @@ double distance_to_nearest(const std::vector<Complex>& roots, Complex z) {
   return best;
 }
 
-void require_same_polynomial(const Polynomial& actual, const Polynomial& expected, double relative_tolerance) {
+void require_same_polynomial(const Polynomial& actual, const Polynomial& expected,
+                             double relative_tolerance) {
   REQUIRE(actual.size() == expected.size());
   double scale = 0.0;
   for (double c : expected) scale = std::max(scale, std::abs(c));
@@ -57,8 +56,12 @@ TEST_CASE("roots of polynomials with known roots", "[modal][polynomial]") {
       {"three real", {{1, 0}, {2, 0}, {3, 0}}, 1e-12},
       {"complex pair and real", {{-1, 2}, {-1, -2}, {5, 0}}, 1e-12},
       {"widely spread (1e-3 .. 1e3)", {{-1e-3, 0}, {-1, 0}, {-1e3, 0}}, 1e-12},
-      {"servo/gyro-like spread", {{-0.00935, 0}, {-0.62, 0}, {-150, 0}, {-82.3, 85.9}, {-82.3, -85.9}}, 1e-11},
-      {"degree 10, roots 1..10", {{1, 0}, {2, 0}, {3, 0}, {4, 0}, {5, 0}, {6, 0}, {7, 0}, {8, 0}, {9, 0}, {10, 0}}, 1e-8},
+      {"servo/gyro-like spread",
+       {{-0.00935, 0}, {-0.62, 0}, {-150, 0}, {-82.3, 85.9}, {-82.3, -85.9}},
+       1e-11},
+      {"degree 10, roots 1..10",
+       {{1, 0}, {2, 0}, {3, 0}, {4, 0}, {5, 0}, {6, 0}, {7, 0}, {8, 0}, {9, 0}, {10, 0}},
+       1e-8},
       {"triple root (ill-conditioned, eps^(1/3))", {{-1, 0}, {-1, 0}, {-1, 0}}, 1e-4},
       {"lightly damped pair", {{-0.00945, 0.8901}, {-0.00945, -0.8901}}, 1e-12},
   };
@@ -69,7 +72,8 @@ TEST_CASE("roots of polynomials with known roots", "[modal][polynomial]") {
       REQUIRE(computed.size() == c.roots.size());
       for (const Complex& expected : c.roots) {
         INFO("expected root " << expected);
-        CHECK(distance_to_nearest(computed, expected) <= c.tolerance * std::max(1.0, std::abs(expected)));
+        CHECK(distance_to_nearest(computed, expected) <=
+              c.tolerance * std::max(1.0, std::abs(expected)));
       }
       // real polynomial: exact conjugate symmetry of the result
       for (const Complex& z : computed) CHECK(distance_to_nearest(computed, std::conj(z)) == 0.0);
@@ -86,7 +90,8 @@ TEST_CASE("exact zero roots are split off; leading zeros ignored", "[modal][poly
   CHECK(polynomial_roots({4.0}).empty());
 }
 
-TEST_CASE("polynomial_from_roots expands and rejects unpaired complex roots", "[modal][polynomial]") {
+TEST_CASE("polynomial_from_roots expands and rejects unpaired complex roots",
+          "[modal][polynomial]") {
   CHECK(polynomial_from_roots({{-1, 0}, {-2, 0}}) == Polynomial{1, 3, 2});
   require_same_polynomial(polynomial_from_roots({{-1, 1}, {-1, -1}}, 2.0), {2, 4, 4}, 1e-15);
   CHECK_THROWS_AS(polynomial_from_roots({{-1, 1}}), std::invalid_argument);
@@ -103,8 +108,8 @@ TEST_CASE("characteristic polynomial matches independent constructions", "[modal
   SECTION("triangular matrix: product of (s - diagonal)") {
     Eigen::MatrixXd T(3, 3);
     T << 2, 5, -7, 0, -1, 4, 0, 0, 0.5;
-    require_same_polynomial(characteristic_polynomial(T), polynomial_from_roots({{2, 0}, {-1, 0}, {0.5, 0}}),
-                            1e-14);
+    require_same_polynomial(characteristic_polynomial(T),
+                            polynomial_from_roots({{2, 0}, {-1, 0}, {0.5, 0}}), 1e-14);
   }
   SECTION("random matrices: trace, determinant and eigenvalues") {
     std::srand(12345);
@@ -115,7 +120,8 @@ TEST_CASE("characteristic polynomial matches independent constructions", "[modal
       CHECK(p[0] == 1.0);
       CHECK(std::abs(p[1] + A.trace()) < 1e-12);
       const double det = A.determinant();
-      CHECK(std::abs(p[static_cast<std::size_t>(n)] - std::pow(-1.0, n) * det) < 1e-12 * std::max(1.0, std::abs(det)));
+      CHECK(std::abs(p[static_cast<std::size_t>(n)] - std::pow(-1.0, n) * det) <
+            1e-12 * std::max(1.0, std::abs(det)));
       // prod (s - lambda_i) from Eigen's eigenvalues of A itself (a different route)
       const Eigen::VectorXcd lambda = Eigen::EigenSolver<Eigen::MatrixXd>(A, false).eigenvalues();
       std::vector<Complex> roots(lambda.data(), lambda.data() + lambda.size());
@@ -128,7 +134,8 @@ TEST_CASE("polynomial failure paths throw std::invalid_argument", "[modal][polyn
   CHECK_THROWS_AS(polynomial_roots({}), std::invalid_argument);
   CHECK_THROWS_AS(polynomial_roots({0.0, 0.0}), std::invalid_argument);
   CHECK_THROWS_AS(polynomial_roots({1.0, std::nan(""), 2.0}), std::invalid_argument);
-  CHECK_THROWS_AS(polynomial_roots({1.0, std::numeric_limits<double>::infinity()}), std::invalid_argument);
+  CHECK_THROWS_AS(polynomial_roots({1.0, std::numeric_limits<double>::infinity()}),
+                  std::invalid_argument);
   CHECK_THROWS_AS(characteristic_polynomial(Eigen::MatrixXd()), std::invalid_argument);
   CHECK_THROWS_AS(characteristic_polynomial(Eigen::MatrixXd::Zero(2, 3)), std::invalid_argument);
   Eigen::MatrixXd with_nan = Eigen::MatrixXd::Identity(3, 3);

@@ -1,11 +1,9 @@
-#include "fqcheck/modal/root_locus.hpp"
-
-#include <catch2/catch.hpp>
-
 #include <algorithm>
+#include <catch2/catch.hpp>
 #include <cmath>
 #include <limits>
 
+#include "fqcheck/modal/root_locus.hpp"
 #include "fqcheck/modal/transfer_function.hpp"
 #include "mc135_test_airframe.hpp"
 
@@ -35,14 +33,16 @@ struct YawDamperLoop {
 YawDamperLoop yaw_damper_loop(const mc135_test::PrimedDerivatives& d) {
   TransferFunctionOptions options;
   options.cancel_common_origin_roots = true;
-  const TransferFunction r = transfer_function(mc135_test::build_airframe(d), "delta_r", "r", options);
+  const TransferFunction r =
+      transfer_function(mc135_test::build_airframe(d), "delta_r", "r", options);
   const Polynomial monic_numerator = scale_polynomial(r.numerator, 1.0 / r.high_frequency_gain);
   Polynomial denominator = r.denominator;
   denominator = multiply_polynomials(denominator, polynomial_from_roots({-30.3, -50.0, -150.0}));
   denominator = multiply_polynomials(denominator, {1.0, 164.6, 14152.1});
   denominator = multiply_polynomials(denominator, polynomial_from_roots({-0.435, -1.54}));
   const double servo_gain = 2.463e5, filter_gain = 7.23, gyro_gain = 14152.1;
-  return {OpenLoop{multiply_polynomials({1.0, 0.0}, monic_numerator), denominator, LocusKind::negative_feedback},
+  return {OpenLoop{multiply_polynomials({1.0, 0.0}, monic_numerator), denominator,
+                   LocusKind::negative_feedback},
           servo_gain * filter_gain * gyro_gain * -r.high_frequency_gain, r};
 }
 
@@ -54,8 +54,10 @@ struct BranchPoint {
 };
 std::vector<BranchPoint> troublesome_branch(const YawDamperLoop& yd, double max_flap_switch_gain) {
   std::vector<double> gains;
-  for (double kf = 1e4; kf > max_flap_switch_gain; kf /= 1.05) gains.push_back(kf * yd.gain_per_unit_flap_switch);
-  for (int i = 20000; i >= 0; --i) gains.push_back(max_flap_switch_gain * i / 20000.0 * yd.gain_per_unit_flap_switch);
+  for (double kf = 1e4; kf > max_flap_switch_gain; kf /= 1.05)
+    gains.push_back(kf * yd.gain_per_unit_flap_switch);
+  for (int i = 20000; i >= 0; --i)
+    gains.push_back(max_flap_switch_gain * i / 20000.0 * yd.gain_per_unit_flap_switch);
   Complex right_half_plane_zero;
   for (const Complex& z : yd.airframe_yaw_rate.zeros) {
     if (z.imag() > 0) right_half_plane_zero = z;
@@ -70,9 +72,10 @@ std::vector<BranchPoint> troublesome_branch(const YawDamperLoop& yd, double max_
 }
 
 BranchPoint at_flap_switch_gain(const std::vector<BranchPoint>& branch, double kf) {
-  return *std::min_element(branch.begin(), branch.end(), [kf](const BranchPoint& a, const BranchPoint& b) {
-    return std::abs(a.flap_switch_gain - kf) < std::abs(b.flap_switch_gain - kf);
-  });
+  return *std::min_element(
+      branch.begin(), branch.end(), [kf](const BranchPoint& a, const BranchPoint& b) {
+        return std::abs(a.flap_switch_gain - kf) < std::abs(b.flap_switch_gain - kf);
+      });
 }
 
 }  // namespace
@@ -112,7 +115,8 @@ TEST_CASE("analytic root loci", "[modal][locus]") {
     CHECK(gain_at_point(loop, 0.5) == Approx(3.375).epsilon(1e-14));  // D(s)/N(s)
   }
   SECTION("sweep and branch following") {
-    const OpenLoop loop{{1.0, 3.0}, {1.0, 3.0, 2.0, 0.0}, LocusKind::negative_feedback};  // (s+3)/(s(s+1)(s+2))
+    const OpenLoop loop{
+        {1.0, 3.0}, {1.0, 3.0, 2.0, 0.0}, LocusKind::negative_feedback};  // (s+3)/(s(s+1)(s+2))
     std::vector<double> gains;
     for (int i = 0; i <= 400; ++i) gains.push_back(0.05 * i);
     const std::vector<LocusPoint> sweep = sweep_gains(loop, gains);
@@ -121,7 +125,8 @@ TEST_CASE("analytic root loci", "[modal][locus]") {
     REQUIRE(branch.size() == gains.size());
     for (std::size_t i = 0; i < branch.size(); ++i) {
       // every point of the followed branch is a closed-loop root at its gain
-      CHECK(std::abs(evaluate_polynomial(closed_loop_polynomial(loop, gains[i]), branch[i])) < 1e-8);
+      CHECK(std::abs(evaluate_polynomial(closed_loop_polynomial(loop, gains[i]), branch[i])) <
+            1e-8);
     }
     CHECK(std::abs(branch.front() - Complex(-2.0, 0.0)) < 1e-12);  // the open-loop pole nearest -3
   }
@@ -129,26 +134,31 @@ TEST_CASE("analytic root loci", "[modal][locus]") {
 
 TEST_CASE("root-locus failure paths", "[modal][locus]") {
   const OpenLoop good{{1.0}, {1.0, 1.0}, LocusKind::negative_feedback};
-  CHECK_THROWS_AS(closed_loop_roots(OpenLoop{{1.0, 0.0, 0.0}, {1.0, 1.0}}, 1.0), std::invalid_argument);
+  CHECK_THROWS_AS(closed_loop_roots(OpenLoop{{1.0, 0.0, 0.0}, {1.0, 1.0}}, 1.0),
+                  std::invalid_argument);
   CHECK_THROWS_AS(closed_loop_roots(OpenLoop{{}, {1.0, 1.0}}, 1.0), std::invalid_argument);
   CHECK_THROWS_AS(closed_loop_roots(OpenLoop{{1.0}, {0.0}}, 1.0), std::invalid_argument);
-  CHECK_THROWS_AS(closed_loop_roots(OpenLoop{{std::nan("")}, {1.0, 1.0}}, 1.0), std::invalid_argument);
+  CHECK_THROWS_AS(closed_loop_roots(OpenLoop{{std::nan("")}, {1.0, 1.0}}, 1.0),
+                  std::invalid_argument);
   CHECK_THROWS_AS(closed_loop_roots(good, -1.0), std::invalid_argument);
   CHECK_THROWS_AS(closed_loop_roots(good, std::nan("")), std::invalid_argument);
   CHECK_THROWS_AS(gain_at_point(OpenLoop{{1.0, 2.0}, {1.0, 0.0, 1.0}}, -2.0), std::domain_error);
   CHECK_THROWS_AS(follow_branch({}, Complex(0, 0)), std::invalid_argument);
 }
 
-TEST_CASE("MC-135 yaw damper, Cruise 1: thesis eq 2-18, 2-22 and Appendix E", "[modal][locus][golden]") {
+TEST_CASE("MC-135 yaw damper, Cruise 1: thesis eq 2-18, 2-22 and Appendix E",
+          "[modal][locus][golden]") {
   const YawDamperLoop yd = yaw_damper_loop(mc135_test::cruise1());
   // eq 2-18: K = -132 x 10^8 K_F
   CHECK(std::abs(yd.gain_per_unit_flap_switch - 1.32e10) < 0.005 * 1.32e10);
 
   SECTION("eq 2-22 closed-loop roots at K_F = .219 (thesis column, within 2 % of |root|)") {
-    const std::vector<Complex> roots = closed_loop_roots(yd.loop, 0.219 * yd.gain_per_unit_flap_switch);
+    const std::vector<Complex> roots =
+        closed_loop_roots(yd.loop, 0.219 * yd.gain_per_unit_flap_switch);
     REQUIRE(roots.size() == 11);
-    for (const Complex thesis : {Complex(-0.605, 0.768), Complex(-0.605, -0.768), Complex(-0.74, 0), Complex(-30.5, 0),
-                                 Complex(-49.9, 0), Complex(-150, 0), Complex(-0.3, 0.7), Complex(-0.3, -0.7)}) {
+    for (const Complex thesis :
+         {Complex(-0.605, 0.768), Complex(-0.605, -0.768), Complex(-0.74, 0), Complex(-30.5, 0),
+          Complex(-49.9, 0), Complex(-150, 0), Complex(-0.3, 0.7), Complex(-0.3, -0.7)}) {
       INFO("thesis root " << thesis);
       CHECK(distance_to_nearest(roots, thesis) <= 0.02 * std::abs(thesis));
     }
@@ -163,46 +173,57 @@ TEST_CASE("MC-135 yaw damper, Cruise 1: thesis eq 2-18, 2-22 and Appendix E", "[
     struct Point {
       double s, sensitivity;
     };
-    for (const Point& p : {Point{-0.455, 1.0906e8}, Point{-0.475, 1.9900e8}, Point{-0.495, 2.6976e8},
-                           Point{-0.515, 3.2039e8}, Point{-0.535, 3.4869e8}}) {
+    for (const Point& p :
+         {Point{-0.455, 1.0906e8}, Point{-0.475, 1.9900e8}, Point{-0.495, 2.6976e8},
+          Point{-0.515, 3.2039e8}, Point{-0.535, 3.4869e8}}) {
       INFO("s = " << p.s);
       CHECK(std::abs(gain_at_point(yd.loop, p.s) - p.sensitivity) <= 0.01 * p.sensitivity);
     }
     const std::vector<BreakawayPoint> breakaway = breakaway_points(yd.loop);
-    const auto near = std::find_if(breakaway.begin(), breakaway.end(),
-                                   [](const BreakawayPoint& b) { return b.s_per_s > -0.6 && b.s_per_s < -0.5; });
+    const auto near = std::find_if(breakaway.begin(), breakaway.end(), [](const BreakawayPoint& b) {
+      return b.s_per_s > -0.6 && b.s_per_s < -0.5;
+    });
     REQUIRE(near != breakaway.end());
-    CHECK(std::abs(near->gain - 3.5307e8) <= 0.01 * 3.5307e8);   // printed breakaway sensitivity
-    CHECK(std::abs(near->s_per_s - (-0.54522)) <= 0.01 * 0.54522);  // next printed point of the branch
+    CHECK(std::abs(near->gain - 3.5307e8) <= 0.01 * 3.5307e8);  // printed breakaway sensitivity
+    CHECK(std::abs(near->s_per_s - (-0.54522)) <=
+          0.01 * 0.54522);  // next printed point of the branch
   }
 
   SECTION("Appendix E branch 9: imaginary-axis crossing omega = 0.41640") {
     const std::vector<ImaginaryAxisCrossing> crossings = imaginary_axis_crossings(yd.loop);
-    const auto low = std::find_if(crossings.begin(), crossings.end(),
-                                  [](const ImaginaryAxisCrossing& c) { return c.omega_rad_s > 0.1 && c.omega_rad_s < 1.0; });
+    const auto low = std::find_if(
+        crossings.begin(), crossings.end(),
+        [](const ImaginaryAxisCrossing& c) { return c.omega_rad_s > 0.1 && c.omega_rad_s < 1.0; });
     REQUIRE(low != crossings.end());
     CHECK(std::abs(low->omega_rad_s - 0.41640) <= 0.01 * 0.41640);
     // printed sensitivity 2.0922e10; the printed eq 2-18 itself gives 2.053e10 (reference 4.3)
     CHECK(std::abs(low->gain - 2.0922e10) <= 0.025 * 2.0922e10);
     // a closed-loop root really sits on the axis there
-    CHECK(distance_to_nearest(closed_loop_roots(yd.loop, low->gain), Complex(0, low->omega_rad_s)) < 1e-6);
+    CHECK(distance_to_nearest(closed_loop_roots(yd.loop, low->gain), Complex(0, low->omega_rad_s)) <
+          1e-6);
   }
 }
 
-TEST_CASE("MC-135 yaw damper: maximum zeta omega_n of the troublesome pair (thesis l. 607-611, 722)",
-          "[modal][locus][golden]") {
+TEST_CASE(
+    "MC-135 yaw damper: maximum zeta omega_n of the troublesome pair (thesis l. 607-611, 722)",
+    "[modal][locus][golden]") {
   SECTION("Cruise 1: maximum .29, reached at K_F = .219") {
-    const std::vector<BranchPoint> branch = troublesome_branch(yaw_damper_loop(mc135_test::cruise1()), 1.0);
-    const auto best = std::max_element(branch.begin(), branch.end(),
-                                       [](const BranchPoint& a, const BranchPoint& b) { return a.root.real() > b.root.real(); });
+    const std::vector<BranchPoint> branch =
+        troublesome_branch(yaw_damper_loop(mc135_test::cruise1()), 1.0);
+    const auto best = std::max_element(
+        branch.begin(), branch.end(),
+        [](const BranchPoint& a, const BranchPoint& b) { return a.root.real() > b.root.real(); });
     CHECK(std::abs(-best->root.real() - 0.29) <= 0.01);
     CHECK(std::abs(best->flap_switch_gain - 0.219) <= 0.01);
-    CHECK(std::abs(branch.back().root - Complex(-0.00945, 0.8901)) < 1e-3);  // starts at the Dutch-roll pole
+    CHECK(std::abs(branch.back().root - Complex(-0.00945, 0.8901)) <
+          1e-3);  // starts at the Dutch-roll pole
   }
   SECTION("Power Approach: maximum .14 at K_F about .322; .12 with the cruise K_F = .219") {
-    const std::vector<BranchPoint> branch = troublesome_branch(yaw_damper_loop(mc135_test::power_approach()), 1.0);
-    const auto best = std::max_element(branch.begin(), branch.end(),
-                                       [](const BranchPoint& a, const BranchPoint& b) { return a.root.real() > b.root.real(); });
+    const std::vector<BranchPoint> branch =
+        troublesome_branch(yaw_damper_loop(mc135_test::power_approach()), 1.0);
+    const auto best = std::max_element(
+        branch.begin(), branch.end(),
+        [](const BranchPoint& a, const BranchPoint& b) { return a.root.real() > b.root.real(); });
     CHECK(std::abs(-best->root.real() - 0.14) <= 0.01);
     CHECK(std::abs(best->flap_switch_gain - 0.322) <= 0.01);
     CHECK(std::abs(-at_flap_switch_gain(branch, 0.219).root.real() - 0.12) <= 0.01);
@@ -212,7 +233,8 @@ TEST_CASE("MC-135 yaw damper: maximum zeta omega_n of the troublesome pair (thes
     // In this loop the branch to the right-half-plane zeros starts at the ROLL pole and
     // reaches larger zeta omega_n at lower K_F (on the real axis and just after leaving it),
     // so the thesis's ".33 maximum" is matched by the value at K_F = .219 (reference 4.4).
-    const std::vector<BranchPoint> branch = troublesome_branch(yaw_damper_loop(mc135_test::cruise2()), 1.0);
+    const std::vector<BranchPoint> branch =
+        troublesome_branch(yaw_damper_loop(mc135_test::cruise2()), 1.0);
     const BranchPoint design = at_flap_switch_gain(branch, 0.219);
     CHECK(design.root.imag() > 0.1);
     CHECK(std::abs(-design.root.real() - 0.33) <= 0.01);

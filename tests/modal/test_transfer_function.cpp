@@ -1,12 +1,9 @@
-#include "fqcheck/modal/transfer_function.hpp"
-
+#include <Eigen/SVD>
 #include <catch2/catch.hpp>
-
 #include <cmath>
 #include <limits>
 
-#include <Eigen/SVD>
-
+#include "fqcheck/modal/transfer_function.hpp"
 #include "mc135_test_airframe.hpp"
 
 using namespace fqcheck::modal;
@@ -21,8 +18,8 @@ double distance_to_nearest(const std::vector<Complex>& roots, Complex z) {
 
 // Companion (controllable canonical) realisation of num/den, hidden by a random similarity
 // transform so that the algorithm sees a full matrix.
-fqcheck::StateSpace disguised_realisation(const Polynomial& num, const Polynomial& den, double feedthrough,
-                                          unsigned seed) {
+fqcheck::StateSpace disguised_realisation(const Polynomial& num, const Polynomial& den,
+                                          double feedthrough, unsigned seed) {
   const int n = static_cast<int>(den.size()) - 1;
   Eigen::MatrixXd A = Eigen::MatrixXd::Zero(n, n);
   for (int i = 0; i + 1 < n; ++i) A(i, i + 1) = 1.0;
@@ -45,7 +42,8 @@ fqcheck::StateSpace disguised_realisation(const Polynomial& num, const Polynomia
 }
 
 // Smallest / largest singular value of the Rosenbrock system matrix [zI - A, -b; c, d].
-double rosenbrock_singularity(const fqcheck::StateSpace& s, Eigen::Index input, Eigen::Index output, Complex z) {
+double rosenbrock_singularity(const fqcheck::StateSpace& s, Eigen::Index input, Eigen::Index output,
+                              Complex z) {
   const Eigen::Index n = s.A.rows();
   Eigen::MatrixXcd R(n + 1, n + 1);
   R.topLeftCorner(n, n) = z * Eigen::MatrixXcd::Identity(n, n) - s.A.cast<Complex>();
@@ -66,7 +64,11 @@ TEST_CASE("numerator of known rational functions from disguised realisations", "
   };
   const std::vector<Case> cases{
       {"relative degree 1", {{-2, 0}, {3, 0}}, {{-1, 0}, {-4, 0}, {-5, 0}}, 1.5, 0.0},
-      {"relative degree 2, complex zeros", {{0.09, 0.35}, {0.09, -0.35}}, {{-0.6, 0}, {-0.01, 0.9}, {-0.01, -0.9}, {-3, 0}}, -0.52, 0.0},
+      {"relative degree 2, complex zeros",
+       {{0.09, 0.35}, {0.09, -0.35}},
+       {{-0.6, 0}, {-0.01, 0.9}, {-0.01, -0.9}, {-3, 0}},
+       -0.52,
+       0.0},
       {"relative degree 3", {{-7, 0}}, {{-1, 1}, {-1, -1}, {-2, 0}, {-10, 0}}, 4.0, 0.0},
   };
   for (const Case& c : cases) {
@@ -78,33 +80,42 @@ TEST_CASE("numerator of known rational functions from disguised realisations", "
       CHECK(tf.relative_degree == static_cast<int>(c.poles.size() - c.zeros.size()));
       CHECK(tf.high_frequency_gain == Approx(c.gain).epsilon(1e-10));
       REQUIRE(tf.zeros.size() == c.zeros.size());
-      for (const Complex& z : c.zeros) CHECK(distance_to_nearest(tf.zeros, z) < 1e-6 * std::max(1.0, std::abs(z)));
-      for (const Complex& p : c.poles) CHECK(distance_to_nearest(tf.poles, p) < 1e-6 * std::max(1.0, std::abs(p)));
-      for (std::size_t k = 0; k < num.size(); ++k) CHECK(tf.numerator[k] == Approx(num[k]).epsilon(1e-9).margin(1e-12));
+      for (const Complex& z : c.zeros)
+        CHECK(distance_to_nearest(tf.zeros, z) < 1e-6 * std::max(1.0, std::abs(z)));
+      for (const Complex& p : c.poles)
+        CHECK(distance_to_nearest(tf.poles, p) < 1e-6 * std::max(1.0, std::abs(p)));
+      for (std::size_t k = 0; k < num.size(); ++k)
+        CHECK(tf.numerator[k] == Approx(num[k]).epsilon(1e-9).margin(1e-12));
     }
   }
   SECTION("feedthrough: N = d D + c adj b, degree n") {
     const Polynomial num = polynomial_from_roots({{-2, 0}}, 3.0);
     const Polynomial den = polynomial_from_roots({{-1, 0}, {-4, 0}});
     const TransferFunction tf = transfer_function(disguised_realisation(num, den, 0.5, 11u), 0, 0);
-    const Polynomial expected = add_polynomials(num, scale_polynomial(den, 0.5));  // 0.5 s^2 + 5.5 s + 8
+    const Polynomial expected =
+        add_polynomials(num, scale_polynomial(den, 0.5));  // 0.5 s^2 + 5.5 s + 8
     CHECK(tf.relative_degree == 0);
     CHECK(tf.high_frequency_gain == Approx(0.5).epsilon(1e-12));
     REQUIRE(tf.numerator.size() == 3);
-    for (std::size_t k = 0; k < 3; ++k) CHECK(tf.numerator[k] == Approx(expected[k]).epsilon(1e-10));
+    for (std::size_t k = 0; k < 3; ++k)
+      CHECK(tf.numerator[k] == Approx(expected[k]).epsilon(1e-10));
   }
 }
 
-TEST_CASE("N/D equals C (sI - A)^-1 B + D and the zeros make the Rosenbrock matrix singular", "[modal][tf]") {
+TEST_CASE("N/D equals C (sI - A)^-1 B + D and the zeros make the Rosenbrock matrix singular",
+          "[modal][tf]") {
   const fqcheck::StateSpace s = mc135_test::build_airframe(mc135_test::power_approach(), 20.0);
   for (Eigen::Index input = 0; input < 2; ++input) {
     for (Eigen::Index output = 0; output < 6; ++output) {
       const TransferFunction tf = transfer_function(s, input, output);
       for (const Complex point : {Complex(0.3, 0.7), Complex(-2.0, 1.5), Complex(0.05, -4.0)}) {
-        const Eigen::MatrixXcd resolvent = (point * Eigen::MatrixXcd::Identity(5, 5) - s.A.cast<Complex>()).inverse();
-        const Complex direct = (s.C.row(output).cast<Complex>() * resolvent * s.B.col(input).cast<Complex>())(0, 0) +
-                               s.D(output, input);
-        CHECK(std::abs(evaluate_transfer_function(tf, point) - direct) <= 1e-10 * std::max(1.0, std::abs(direct)));
+        const Eigen::MatrixXcd resolvent =
+            (point * Eigen::MatrixXcd::Identity(5, 5) - s.A.cast<Complex>()).inverse();
+        const Complex direct =
+            (s.C.row(output).cast<Complex>() * resolvent * s.B.col(input).cast<Complex>())(0, 0) +
+            s.D(output, input);
+        CHECK(std::abs(evaluate_transfer_function(tf, point) - direct) <=
+              1e-10 * std::max(1.0, std::abs(direct)));
       }
       for (const Complex& z : tf.zeros) {
         INFO("output " << output << " input " << input << " zero " << z);
@@ -124,31 +135,48 @@ struct PublishedNumerator {
   int cancelled;  // common roots at s = 0
 };
 
-TEST_CASE("MC-135 rudder numerators against Appendix D (gains and roots within 0.5 %)", "[modal][tf][golden]") {
+TEST_CASE("MC-135 rudder numerators against Appendix D (gains and roots within 0.5 %)",
+          "[modal][tf][golden]") {
   const std::vector<PublishedNumerator> cases{
       {"C1 beta", mc135_test::cruise1(), "beta", 0.02295, {0.0156959, -0.523755, -22.7905}, 1},
       {"C1 phi", mc135_test::cruise1(), "phi", 0.3287, {2.03758, -1.63073}, 1},
-      {"C1 r", mc135_test::cruise1(), "r", -0.52373, {-0.688445, {0.092336, 0.353735}, {0.092336, -0.353735}}, 1},
+      {"C1 r",
+       mc135_test::cruise1(),
+       "r",
+       -0.52373,
+       {-0.688445, {0.092336, 0.353735}, {0.092336, -0.353735}},
+       1},
       {"C2 beta", mc135_test::cruise2(), "beta", 0.02837, {0.01821, -0.7094, -29.4713}, 1},
       {"C2 phi", mc135_test::cruise2(), "phi", 0.3680, {2.9299, -2.17826}, 1},
-      {"C2 r", mc135_test::cruise2(), "r", -0.8382, {-0.874901, {0.071612, 0.38727}, {0.071612, -0.38727}}, 1},
+      {"C2 r",
+       mc135_test::cruise2(),
+       "r",
+       -0.8382,
+       {-0.874901, {0.071612, 0.38727}, {0.071612, -0.38727}},
+       1},
       {"PA beta", mc135_test::power_approach(), "beta", 0.03836, {0.0524, -1.09288, -8.607}, 1},
       // the g sin(theta0) psi term: root -0.005919 instead of 0, nothing cancelled
       {"PA phi", mc135_test::power_approach(), "phi", 0.1528, {-0.00591861, 2.721, -1.27353}, 0},
-      {"PA r", mc135_test::power_approach(), "r", -0.33494, {-1.12703, {0.0442, 0.3955}, {0.0442, -0.3955}}, 1},
+      {"PA r",
+       mc135_test::power_approach(),
+       "r",
+       -0.33494,
+       {-1.12703, {0.0442, 0.3955}, {0.0442, -0.3955}},
+       1},
   };
   TransferFunctionOptions options;
   options.cancel_common_origin_roots = true;
   for (const PublishedNumerator& c : cases) {
     SECTION(c.name) {
-      const TransferFunction tf =
-          transfer_function(mc135_test::build_airframe(c.derivatives), "delta_r", c.output, options);
+      const TransferFunction tf = transfer_function(mc135_test::build_airframe(c.derivatives),
+                                                    "delta_r", c.output, options);
       CHECK(tf.cancelled_origin_factors == c.cancelled);
       CHECK(tf.input == "delta_r");
       CHECK(tf.output == c.output);
       CHECK(std::abs(tf.high_frequency_gain - c.gain) <= 5e-3 * std::abs(c.gain));
       REQUIRE(tf.zeros.size() == c.roots.size());
-      CHECK(tf.poles.size() == static_cast<std::size_t>(5 - c.cancelled));  // heading root goes with the common s
+      CHECK(tf.poles.size() ==
+            static_cast<std::size_t>(5 - c.cancelled));  // heading root goes with the common s
       for (const Complex& z : c.roots) {
         INFO("published root " << z);
         CHECK(distance_to_nearest(tf.zeros, z) <= 5e-3 * std::abs(z));
@@ -179,21 +207,24 @@ TEST_CASE("common zero at s = 0 is kept unless cancellation is asked for", "[mod
   CHECK(heading.relative_degree == 2);
 }
 
-TEST_CASE("Table XV lateral-acceleration gains a_y/delta_r at four accelerometer stations", "[modal][tf][golden]") {
+TEST_CASE("Table XV lateral-acceleration gains a_y/delta_r at four accelerometer stations",
+          "[modal][tf][golden]") {
   struct Row {
     double station_ft, c1, c2, pa;
   };
-  const std::vector<Row> table{{-47, 41.3, 58.12, 26.29}, {0, 16.68, 18.73, 10.55}, {20, 6.2, 1.96, 3.85},
+  const std::vector<Row> table{{-47, 41.3, 58.12, 26.29},
+                               {0, 16.68, 18.73, 10.55},
+                               {20, 6.2, 1.96, 3.85},
                                {30, 0.964, -6.42, 0.50}};
   TransferFunctionOptions options;
   options.cancel_common_origin_roots = true;
   for (const Row& row : table) {
     const double gains[3] = {row.c1, row.c2, row.pa};
-    const mc135_test::PrimedDerivatives conditions[3] = {mc135_test::cruise1(), mc135_test::cruise2(),
-                                                         mc135_test::power_approach()};
+    const mc135_test::PrimedDerivatives conditions[3] = {
+        mc135_test::cruise1(), mc135_test::cruise2(), mc135_test::power_approach()};
     for (int k = 0; k < 3; ++k) {
-      const TransferFunction tf =
-          transfer_function(mc135_test::build_airframe(conditions[k], row.station_ft), "delta_r", "ay", options);
+      const TransferFunction tf = transfer_function(
+          mc135_test::build_airframe(conditions[k], row.station_ft), "delta_r", "ay", options);
       INFO("l_x " << row.station_ft << " condition " << k << " gain " << tf.high_frequency_gain);
       CHECK(tf.relative_degree == 0);
       CHECK(tf.output_unit == "ft/s^2");
@@ -205,11 +236,13 @@ TEST_CASE("Table XV lateral-acceleration gains a_y/delta_r at four accelerometer
       double station_ft;
       std::vector<Complex> zeros;
     };
-    for (const Zeros& z : {Zeros{-47, {-0.074, -0.80, {0.19, 0.128}, {0.19, -0.128}}},
-                           Zeros{0, {-0.193, -0.967, 0.068, 0.61}}, Zeros{20, {-0.282, -1.35, 0.048, 1.14}},
-                           Zeros{30, {-0.336, -3.03, 0.041, 3.19}}}) {
+    for (const Zeros& z :
+         {Zeros{-47, {-0.074, -0.80, {0.19, 0.128}, {0.19, -0.128}}},
+          Zeros{0, {-0.193, -0.967, 0.068, 0.61}}, Zeros{20, {-0.282, -1.35, 0.048, 1.14}},
+          Zeros{30, {-0.336, -3.03, 0.041, 3.19}}}) {
       const TransferFunction tf =
-          transfer_function(mc135_test::build_airframe(mc135_test::cruise1(), z.station_ft), "delta_r", "ay", options);
+          transfer_function(mc135_test::build_airframe(mc135_test::cruise1(), z.station_ft),
+                            "delta_r", "ay", options);
       REQUIRE(tf.zeros.size() == 4);
       for (const Complex& expected : z.zeros) {
         INFO("l_x " << z.station_ft << " zero " << expected);
@@ -219,7 +252,8 @@ TEST_CASE("Table XV lateral-acceleration gains a_y/delta_r at four accelerometer
   }
 }
 
-TEST_CASE("transfer function with no path from input to output is identically zero", "[modal][tf]") {
+TEST_CASE("transfer function with no path from input to output is identically zero",
+          "[modal][tf]") {
   fqcheck::StateSpace s;
   s.A = Eigen::MatrixXd::Zero(2, 2);
   s.A(0, 0) = -1.0;

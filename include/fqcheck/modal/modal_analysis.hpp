@@ -49,13 +49,12 @@
 //     If the roll mode has coupled into an oscillatory pair (MC-135 yaw damper) no real mode
 //     may qualify; then "roll" is absent rather than guessed.
 // Missing modes are absent (std::nullopt index), never a made-up number.
+#include <Eigen/Dense>
 #include <complex>
 #include <optional>
 #include <string>
 #include <string_view>
 #include <vector>
-
-#include <Eigen/Dense>
 
 #include "fqcheck/model/state_space.hpp"
 
@@ -88,7 +87,7 @@ struct Mode {
   std::optional<double> time_constant_s;
   std::optional<double> time_to_half_s;
   std::optional<double> time_to_double_s;
-  std::optional<double> phi_to_beta_ratio;                     // Dutch roll only
+  std::optional<double> phi_to_beta_ratio;                    // Dutch roll only
   std::optional<double> omega_n_squared_phi_to_beta_rad2_s2;  // Dutch roll only
   double airframe_participation = 0.0;
   std::vector<double> participation;  // per state, in StateSpace::states order, sums to 1
@@ -113,7 +112,8 @@ struct ModalAnalysis {
 
 // Throws std::invalid_argument for an empty or non-square A, non-finite entries, or a state
 // name list whose size differs from A's.
-ModalAnalysis analyze_modes(const StateSpace& system, const ModeIdentificationOptions& options = {});
+ModalAnalysis analyze_modes(const StateSpace& system,
+                            const ModeIdentificationOptions& options = {});
 
 // First mode of the given kind, or nullptr.
 const Mode* find_mode(const ModalAnalysis& analysis, ModeKind kind);

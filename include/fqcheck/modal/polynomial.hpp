@@ -22,10 +22,9 @@
 //   This is preferred over forming prod(s - lambda_i) from computed eigenvalues (which is
 //   equivalent in the backward sense but needs conjugate-pair bookkeeping) and over
 //   Faddeev-LeVerrier (which loses accuracy quickly with n through the trace recursion).
+#include <Eigen/Dense>
 #include <complex>
 #include <vector>
-
-#include <Eigen/Dense>
 
 namespace fqcheck::modal {
 
@@ -54,7 +53,8 @@ std::vector<Complex> polynomial_roots(const Polynomial& p);
 // leading_coefficient * prod (s - root_i). Complex roots must come in conjugate pairs
 // (checked to 1e-9 relative; throws std::invalid_argument otherwise); the tiny imaginary
 // residue of the product is dropped.
-Polynomial polynomial_from_roots(const std::vector<Complex>& roots, double leading_coefficient = 1.0);
+Polynomial polynomial_from_roots(const std::vector<Complex>& roots,
+                                 double leading_coefficient = 1.0);
 
 // Monic det(sI - A), degree n. Throws std::invalid_argument for an empty or non-square
 // matrix or non-finite entries.

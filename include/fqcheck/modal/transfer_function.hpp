@@ -43,7 +43,7 @@ struct TransferFunctionOptions {
 };
 
 struct TransferFunction {
-  std::string input, output;       // names from the StateSpace
+  std::string input, output;  // names from the StateSpace
   std::string input_unit, output_unit;
   Polynomial numerator;            // highest power first; empty if N = 0
   Polynomial denominator;          // monic
@@ -52,15 +52,17 @@ struct TransferFunction {
   double high_frequency_gain = 0;  // leading coefficient of numerator (0 if N = 0)
   int relative_degree = 0;         // deg D - deg N (deg D + 1 if N = 0)
   int cancelled_origin_factors = 0;
-  bool identically_zero = false;   // no path from the input to the output
+  bool identically_zero = false;  // no path from the input to the output
 };
 
 // Throws std::invalid_argument for inconsistent or empty matrices, non-finite entries,
 // an index out of range or an unknown name.
 TransferFunction transfer_function(const StateSpace& system, Eigen::Index input_index,
-                                   Eigen::Index output_index, const TransferFunctionOptions& options = {});
+                                   Eigen::Index output_index,
+                                   const TransferFunctionOptions& options = {});
 TransferFunction transfer_function(const StateSpace& system, std::string_view input_name,
-                                   std::string_view output_name, const TransferFunctionOptions& options = {});
+                                   std::string_view output_name,
+                                   const TransferFunctionOptions& options = {});
 
 // N(s)/D(s) at a complex point (complex infinity is not represented: a pole gives inf/nan).
 Complex evaluate_transfer_function(const TransferFunction& tf, Complex s);
