@@ -24,9 +24,9 @@ constexpr std::array<std::pair<SpeedRange, std::string_view>, 4> kSpeedNames{{
 }};
 // MIL-F-8785C 1.4 (criteria.md B.1).
 constexpr std::array<std::string_view, 22> kFlightPhases{
-    "CO", "GA", "WD", "AR", "RC", "RR", "TF", "AS", "FF",            // Category A
-    "CL", "CR", "LO", "RT", "D",  "ED", "DE", "AD",                  // Category B
-    "TO", "CT", "PA", "WO", "L"};                                    // Category C
+    "CO", "GA", "WD", "AR", "RC", "RR", "TF", "AS", "FF",  // Category A
+    "CL", "CR", "LO", "RT", "D",  "ED", "DE", "AD",        // Category B
+    "TO", "CT", "PA", "WO", "L"};                          // Category C
 
 template <class T>
 bool contains_or_empty(const std::vector<T>& set, const T& v) {
@@ -65,18 +65,25 @@ bool parse_aircraft_class(std::string_view name, AircraftClass& out) {
 
 std::string_view category_name(Category c) {
   switch (c) {
-    case Category::A: return "A";
-    case Category::B: return "B";
-    case Category::C: return "C";
+    case Category::A:
+      return "A";
+    case Category::B:
+      return "B";
+    case Category::C:
+      return "C";
   }
   return "?";
 }
 
 bool parse_category(std::string_view name, Category& out) {
-  if (name == "A") out = Category::A;
-  else if (name == "B") out = Category::B;
-  else if (name == "C") out = Category::C;
-  else return false;
+  if (name == "A")
+    out = Category::A;
+  else if (name == "B")
+    out = Category::B;
+  else if (name == "C")
+    out = Category::C;
+  else
+    return false;
   return true;
 }
 
@@ -107,30 +114,43 @@ std::string_view sideslip_direction_name(SideslipDirection d) {
 
 std::string_view comparator_symbol(Comparator c) {
   switch (c) {
-    case Comparator::at_least: return ">=";
-    case Comparator::at_most: return "<=";
-    case Comparator::greater_than: return ">";
-    case Comparator::less_than: return "<";
+    case Comparator::at_least:
+      return ">=";
+    case Comparator::at_most:
+      return "<=";
+    case Comparator::greater_than:
+      return ">";
+    case Comparator::less_than:
+      return "<";
   }
   return "?";
 }
 
 bool parse_comparator(std::string_view s, Comparator& out) {
-  if (s == ">=") out = Comparator::at_least;
-  else if (s == "<=") out = Comparator::at_most;
-  else if (s == ">") out = Comparator::greater_than;
-  else if (s == "<") out = Comparator::less_than;
-  else return false;
+  if (s == ">=")
+    out = Comparator::at_least;
+  else if (s == "<=")
+    out = Comparator::at_most;
+  else if (s == ">")
+    out = Comparator::greater_than;
+  else if (s == "<")
+    out = Comparator::less_than;
+  else
+    return false;
   return true;
 }
 
 bool satisfies(double v, Comparator c, double limit) {
   if (std::isnan(v) || std::isnan(limit)) return false;
   switch (c) {
-    case Comparator::at_least: return v >= limit;
-    case Comparator::at_most: return v <= limit;
-    case Comparator::greater_than: return v > limit;
-    case Comparator::less_than: return v < limit;
+    case Comparator::at_least:
+      return v >= limit;
+    case Comparator::at_most:
+      return v <= limit;
+    case Comparator::greater_than:
+      return v > limit;
+    case Comparator::less_than:
+      return v < limit;
   }
   return false;
 }
@@ -138,9 +158,11 @@ bool satisfies(double v, Comparator c, double limit) {
 double signed_margin(double v, Comparator c, double limit) {
   switch (c) {
     case Comparator::at_least:
-    case Comparator::greater_than: return v - limit;
+    case Comparator::greater_than:
+      return v - limit;
     case Comparator::at_most:
-    case Comparator::less_than: return limit - v;
+    case Comparator::less_than:
+      return limit - v;
   }
   return std::nan("");
 }
@@ -148,9 +170,11 @@ double signed_margin(double v, Comparator c, double limit) {
 double more_demanding(Comparator c, double a, double b) {
   switch (c) {
     case Comparator::at_least:
-    case Comparator::greater_than: return std::max(a, b);
+    case Comparator::greater_than:
+      return std::max(a, b);
     case Comparator::at_most:
-    case Comparator::less_than: return std::min(a, b);
+    case Comparator::less_than:
+      return std::min(a, b);
   }
   return a;
 }

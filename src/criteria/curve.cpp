@@ -116,9 +116,10 @@ std::string curve_defect(const Curve& c) {
                          c.x.back() - c.x.front());
     }
     if (c.y.front() != c.y.back()) {
-      return fmt::format("a periodic curve must be continuous across the period: y = {} at one "
-                         "end, {} at the other",
-                         c.y.front(), c.y.back());
+      return fmt::format(
+          "a periodic curve must be continuous across the period: y = {} at one "
+          "end, {} at the other",
+          c.y.front(), c.y.back());
     }
   }
   return {};

@@ -21,7 +21,9 @@ std::string registry_unit(const std::string& metric) {
   return info ? std::string(info->unit) : std::string();
 }
 
-std::string num(double v) { return fmt::format("{:.4g}", v); }
+std::string num(double v) {
+  return fmt::format("{:.4g}", v);
+}
 
 // One cache per source over a grade() call: each distinct query is asked at most once.
 class Cache {
@@ -33,9 +35,9 @@ class Cache {
     for (const auto& [k, m] : done_) {
       if (k == q) return m;
     }
-    Measurement m = source_ ? source_->measure(q)
-                            : Measurement::indeterminate(q.metric, registry_unit(q.metric),
-                                                         null_reason_);
+    Measurement m =
+        source_ ? source_->measure(q)
+                : Measurement::indeterminate(q.metric, registry_unit(q.metric), null_reason_);
     if (m.metric.empty()) m.metric = q.metric;
     if (m.ok() && std::isnan(m.value)) {
       m = Measurement::indeterminate(q.metric, m.unit, "the source returned NaN as measured",
@@ -82,12 +84,17 @@ class Evaluator {
  public:
   Evaluator(const Criteria& crit, const GradingContext& ctx, const ManeuverSpec& spec,
             Cache& maneuver, Cache& condition, std::vector<Measurement>& used)
-      : crit_(crit), ctx_(ctx), spec_(spec), maneuver_(maneuver), condition_(condition),
+      : crit_(crit),
+        ctx_(ctx),
+        spec_(spec),
+        maneuver_(maneuver),
+        condition_(condition),
         used_(used) {}
 
   Conditions conditions(int level) const {
-    return Conditions{level, ctx_.aircraft_class, ctx_.category, ctx_.flight_phase,
-                      ctx_.speed_range, std::nullopt};
+    return Conditions{
+        level,       ctx_.aircraft_class, ctx_.category, ctx_.flight_phase, ctx_.speed_range,
+        std::nullopt};
   }
 
   const Measurement& query(Cache& cache, MetricQuery q) {
@@ -127,11 +134,11 @@ class Evaluator {
     const auto c = conditions(level);
     const auto* row = select_roll_performance(crit_.roll_performance, c);
     if (!row) {
-      const bool needs_speed = !c.speed_range &&
-          std::any_of(crit_.roll_performance.begin(), crit_.roll_performance.end(),
-                      [&](const RollPerformanceRow& r) {
-                        return matches_ignoring_speed_range(r.when, c);
-                      });
+      const bool needs_speed =
+          !c.speed_range &&
+          std::any_of(
+              crit_.roll_performance.begin(), crit_.roll_performance.end(),
+              [&](const RollPerformanceRow& r) { return matches_ignoring_speed_range(r.when, c); });
       out = indeterminate(
           needs_speed ? fmt::format("k: the roll-performance requirement for {} depends on the "
                                     "speed range (3.3.4.1 / 3.3.4.2); none given",
@@ -139,20 +146,19 @@ class Evaluator {
                       : fmt::format("k: no roll-performance requirement for {}", describe(c)));
       return std::nullopt;
     }
-    const auto& k = query(maneuver_, {divisor, RollPerformanceRequirement{row->bank_deg,
-                                                                          row->time_s}, {}});
+    const auto& k =
+        query(maneuver_, {divisor, RollPerformanceRequirement{row->bank_deg, row->time_s}, {}});
     if (!k.ok()) {
       out = indeterminate(fmt::format("k indeterminate: {}", k.reason));
       return std::nullopt;
     }
     if (!(k.value > 0) || !std::isfinite(k.value)) {
-      out = indeterminate(fmt::format("k = {} is not positive: the ratio to k is undefined",
-                                      k.value));
+      out = indeterminate(
+          fmt::format("k = {} is not positive: the ratio to k is undefined", k.value));
       return std::nullopt;
     }
     notes_.push_back(fmt::format("k = {} for a roll performance of {} deg in {} s ({})",
-                                 num(k.value), num(row->bank_deg), num(row->time_s),
-                                 row->source));
+                                 num(k.value), num(row->bank_deg), num(row->time_s), row->source));
     return value / k.value;
   }
 
@@ -221,7 +227,8 @@ class Evaluator {
     const auto& zeta = query(d.damping_ratio_metric);
     const auto& omega = query(d.natural_frequency_metric);
     if (!zeta.ok()) {
-      return indeterminate(fmt::format("{} indeterminate: {}", d.damping_ratio_metric, zeta.reason));
+      return indeterminate(
+          fmt::format("{} indeterminate: {}", d.damping_ratio_metric, zeta.reason));
     }
     if (!omega.ok()) {
       return indeterminate(
@@ -234,17 +241,17 @@ class Evaluator {
       if (coef && d.bank_sideslip_ratio_metric) {
         const auto& metric = *d.bank_sideslip_ratio_metric;
         if (!condition_.available()) {
-          notes_.push_back(fmt::format(
-              "not checked: the omega_nd^2 |phi/beta|_d > {} increment of the minimum "
-              "zeta_d omega_nd (3.3.1.1): no configuration-level source of {}",
-              num(d.increment->threshold_rad2_s2), metric));
+          notes_.push_back(
+              fmt::format("not checked: the omega_nd^2 |phi/beta|_d > {} increment of the minimum "
+                          "zeta_d omega_nd (3.3.1.1): no configuration-level source of {}",
+                          num(d.increment->threshold_rad2_s2), metric));
         } else {
           const auto& ratio = query(condition_, {metric, {}, {}});
           if (!ratio.ok()) {
-            notes_.push_back(fmt::format(
-                "not checked: the omega_nd^2 |phi/beta|_d increment (3.3.1.1): {} "
-                "indeterminate: {}",
-                metric, ratio.reason));
+            notes_.push_back(
+                fmt::format("not checked: the omega_nd^2 |phi/beta|_d increment (3.3.1.1): {} "
+                            "indeterminate: {}",
+                            metric, ratio.reason));
           } else {
             const double x = w * w * std::abs(ratio.value);
             if (x > d.increment->threshold_rad2_s2) {
@@ -256,9 +263,9 @@ class Evaluator {
                   num(x), num(d.increment->threshold_rad2_s2), num(*coef), num(x),
                   num(d.increment->threshold_rad2_s2), num(inc), num(*zw_min)));
             } else {
-              notes_.push_back(fmt::format(
-                  "omega_nd^2 |phi/beta|_d = {} (rad/s)^2 <= {}: no increment", num(x),
-                  num(d.increment->threshold_rad2_s2)));
+              notes_.push_back(
+                  fmt::format("omega_nd^2 |phi/beta|_d = {} (rad/s)^2 <= {}: no increment", num(x),
+                              num(d.increment->threshold_rad2_s2)));
             }
           }
         }
@@ -270,12 +277,14 @@ class Evaluator {
       const double from_product = w > 0 ? *zw_min / w : kInf;
       if (from_product > required) {
         required = from_product;
-        required_text = fmt::format("min zeta_d omega_nd / omega_nd = {} / {}", num(*zw_min), num(w));
+        required_text =
+            fmt::format("min zeta_d omega_nd / omega_nd = {} / {}", num(*zw_min), num(w));
       }
     }
     bool capped = false;
-    if (d.cap && std::find(d.cap->classes.begin(), d.cap->classes.end(), ctx_.aircraft_class) !=
-                     d.cap->classes.end() &&
+    if (d.cap &&
+        std::find(d.cap->classes.begin(), d.cap->classes.end(), ctx_.aircraft_class) !=
+            d.cap->classes.end() &&
         required > d.cap->max_required_damping_ratio) {
       capped = true;
       notes_.push_back(fmt::format("governing zeta_d {} capped at {} for Class {} ({})",
@@ -287,9 +296,15 @@ class Evaluator {
     LevelResult out;
     auto check = [](std::string name, std::string metric, double v, std::string unit, double limit,
                     bool decides) {
-      return Check{std::move(name), std::move(metric), v, std::move(unit), Comparator::at_least,
-                   limit, signed_margin(v, Comparator::at_least, limit),
-                   satisfies(v, Comparator::at_least, limit), decides};
+      return Check{std::move(name),
+                   std::move(metric),
+                   v,
+                   std::move(unit),
+                   Comparator::at_least,
+                   limit,
+                   signed_margin(v, Comparator::at_least, limit),
+                   satisfies(v, Comparator::at_least, limit),
+                   decides};
     };
     const bool gov = d.governing_damping;
     out.checks.push_back(check(gov ? "damping ratio (governing)" : "damping ratio",
@@ -301,8 +316,8 @@ class Evaluator {
                                  lim->min_damping_ratio, false));
     }
     if (zw_min) {
-      out.checks.push_back(check("damping-frequency product", "zeta_d * omega_nd", z * w, "rad/s",
-                                 *zw_min, !gov));
+      out.checks.push_back(
+          check("damping-frequency product", "zeta_d * omega_nd", z * w, "rad/s", *zw_min, !gov));
     }
     bool pass = true;
     for (const auto& ch : out.checks) pass = pass && (ch.passed || !ch.decides);
@@ -315,8 +330,9 @@ class Evaluator {
       }
     }
     if (capped && zw_min && !out.checks.back().passed && out.checks.front().passed) {
-      notes_.push_back("zeta_d omega_nd is below its minimum but the capped governing zeta_d is "
-                       "met");
+      notes_.push_back(
+          "zeta_d omega_nd is below its minimum but the capped governing zeta_d is "
+          "met");
     }
     out.status = pass ? VerdictStatus::pass : VerdictStatus::fail;
     out.metric = primary->metric;
@@ -325,9 +341,9 @@ class Evaluator {
     out.limit = primary->limit;
     out.comparator = primary->comparator;
     out.margin = primary->margin;
-    out.limit_description = fmt::format("governing zeta_d = {} ({}); min omega_nd {} rad/s; {}",
-                                        num(required), required_text,
-                                        num(lim->min_natural_frequency_rad_s), lim->source);
+    out.limit_description =
+        fmt::format("governing zeta_d = {} ({}); min omega_nd {} rad/s; {}", num(required),
+                    required_text, num(lim->min_natural_frequency_rad_s), lim->source);
     out.notes = notes_;
     return out;
   }
@@ -388,31 +404,33 @@ class Evaluator {
       if (r.axis_phase_metric) {
         const auto& a = query(r.axis_phase_metric.value());
         if (!a.ok()) {
-          return indeterminate(fmt::format("{} is needed for the figure's psi_beta scale; it is "
-                                           "indeterminate: {}",
-                                           *r.axis_phase_metric, a.reason));
+          return indeterminate(
+              fmt::format("{} is needed for the figure's psi_beta scale; it is "
+                          "indeterminate: {}",
+                          *r.axis_phase_metric, a.reason));
         }
         x = figure4_abscissa_deg(psi.value, a.value);
         const double lead = wrap_phase_lead_deg(a.value);
         const bool upper = lead >= kUpperScaleLeadMinDeg && lead <= kUpperScaleLeadMaxDeg;
         axis_text = upper ? fmt::format(", upper scale ({} = {} deg in [45, 225])",
                                         *r.axis_phase_metric, num(lead))
-                          : fmt::format(", lower scale ({} = {} deg outside [45, 225]: x = "
-                                        "psi_beta + 180)",
-                                        *r.axis_phase_metric, num(lead));
+                          : fmt::format(
+                                ", lower scale ({} = {} deg outside [45, 225]: x = "
+                                "psi_beta + 180)",
+                                *r.axis_phase_metric, num(lead));
       }
       out.limit = curve_value(cv, x);
       if (std::isnan(out.limit)) {
-        return indeterminate(fmt::format("{} = {} is outside the domain of {}", r.phase_metric,
-                                         num(x), curve_text));
+        return indeterminate(
+            fmt::format("{} = {} is outside the domain of {}", r.phase_metric, num(x), curve_text));
       }
       out.margin = out.limit - y;
       out.status = y <= out.limit ? VerdictStatus::pass : VerdictStatus::fail;
       out.limit_description = fmt::format("{} at x = {} deg{}", curve_text, num(x), axis_text);
       if (within_uncertainty_band(cv, x, y)) {
-        const auto text = fmt::format(
-            "{} = {} is within the reading uncertainty of {} (+-{} deg, +-{})", out.metric,
-            num(y), cv.name, num(cv.uncertainty_x), num(cv.uncertainty_y));
+        const auto text =
+            fmt::format("{} = {} is within the reading uncertainty of {} (+-{} deg, +-{})",
+                        out.metric, num(y), cv.name, num(cv.uncertainty_x), num(cv.uncertainty_y));
         if (band) {
           auto res = indeterminate(text + "; band policy: indeterminate");
           res.metric = out.metric;
@@ -446,10 +464,14 @@ class Evaluator {
 
 int rank(VerdictStatus s) {
   switch (s) {
-    case VerdictStatus::not_applicable: return 0;
-    case VerdictStatus::pass: return 1;
-    case VerdictStatus::indeterminate: return 2;
-    case VerdictStatus::fail: return 3;
+    case VerdictStatus::not_applicable:
+      return 0;
+    case VerdictStatus::pass:
+      return 1;
+    case VerdictStatus::indeterminate:
+      return 2;
+    case VerdictStatus::fail:
+      return 3;
   }
   return 2;
 }
@@ -492,8 +514,9 @@ Verdict grade_one(const Criteria& crit, const Requirement& q, const GradingConte
   }
   if (q.applicability) {
     const auto& a = *q.applicability;
-    const auto& m = ev.query(maneuver, {a.metric, {}, BankChangeWindow{a.window_dutch_roll_periods,
-                                                                        a.window_minimum_s}});
+    const auto& m =
+        ev.query(maneuver,
+                 {a.metric, {}, BankChangeWindow{a.window_dutch_roll_periods, a.window_minimum_s}});
     if (m.ok() && m.value > a.max_value) {
       v.status = VerdictStatus::not_applicable;
       v.metric = a.metric;
@@ -502,15 +525,17 @@ Verdict grade_one(const Criteria& crit, const Requirement& q, const GradingConte
       v.limit = a.max_value;
       v.comparator = Comparator::at_most;
       v.margin = a.max_value - m.value;
-      v.reason = fmt::format("not applicable: the input causes a bank change of {} deg within "
-                             "the applicability window, more than {} deg ({})",
-                             num(m.value), num(a.max_value), a.text);
+      v.reason = fmt::format(
+          "not applicable: the input causes a bank change of {} deg within "
+          "the applicability window, more than {} deg ({})",
+          num(m.value), num(a.max_value), a.text);
       return v;
     }
     if (!m.ok()) {
-      v.notes.push_back(fmt::format("applicability not established ({} indeterminate: {}); "
-                                    "graded as applicable, as the thesis did",
-                                    a.metric, m.reason));
+      v.notes.push_back(
+          fmt::format("applicability not established ({} indeterminate: {}); "
+                      "graded as applicable, as the thesis did",
+                      a.metric, m.reason));
     } else {
       v.notes.push_back(fmt::format("applicable: bank change {} deg <= {} deg ({})", num(m.value),
                                     num(a.max_value), a.text));
@@ -532,16 +557,16 @@ Verdict grade_one(const Criteria& crit, const Requirement& q, const GradingConte
       break;
     }
     if (r.status == VerdictStatus::indeterminate) {
-      v.notes.push_back(fmt::format("Level achieved unknown: Level {} indeterminate ({})", level,
-                                    r.reason));
+      v.notes.push_back(
+          fmt::format("Level achieved unknown: Level {} indeterminate ({})", level, r.reason));
       break;
     }
     if (level == crit.levels.back()) {
       std::string s;
       for (int l : skipped) s += fmt::format(" {}", l);
-      v.notes.push_back(fmt::format("no Level with limits is met{}",
-                                    skipped.empty() ? ""
-                                                    : fmt::format(" (no limits at Level{})", s)));
+      v.notes.push_back(
+          fmt::format("no Level with limits is met{}",
+                      skipped.empty() ? "" : fmt::format(" (no limits at Level{})", s)));
     }
   }
   return v;
@@ -577,8 +602,10 @@ Verdict aggregate(const Criteria& crit, const Requirement& q, const GradingConte
     list += fmt::format("{}{}: {}", list.empty() ? "" : ", ", p.maneuver_id,
                         verdict_status_name(p.status));
     if (p.status == VerdictStatus::not_applicable) continue;
-    if (!p.level_achieved) all_levels = false;
-    else level = std::max(level.value_or(0), *p.level_achieved);
+    if (!p.level_achieved)
+      all_levels = false;
+    else
+      level = std::max(level.value_or(0), *p.level_achieved);
   }
   if (all_levels) v.level_achieved = level;
   v.notes.push_back(fmt::format("worst of {} maneuver(s) ({}); governing: {}", per.size(), list,
@@ -596,10 +623,14 @@ std::string purposes_text(const Requirement& q) {
 
 std::string_view verdict_status_name(VerdictStatus s) {
   switch (s) {
-    case VerdictStatus::pass: return "pass";
-    case VerdictStatus::fail: return "fail";
-    case VerdictStatus::indeterminate: return "indeterminate";
-    case VerdictStatus::not_applicable: return "not_applicable";
+    case VerdictStatus::pass:
+      return "pass";
+    case VerdictStatus::fail:
+      return "fail";
+    case VerdictStatus::indeterminate:
+      return "indeterminate";
+    case VerdictStatus::not_applicable:
+      return "not_applicable";
   }
   return "indeterminate";
 }
@@ -609,7 +640,8 @@ std::vector<Verdict> grade(const Criteria& criteria, const GradingContext& conte
                            MetricSource* condition_source) {
   std::vector<Cache> caches;
   caches.reserve(maneuvers.size());
-  for (const auto& m : maneuvers) caches.emplace_back(m.source, "no metric source for maneuver " + m.spec.id);
+  for (const auto& m : maneuvers)
+    caches.emplace_back(m.source, "no metric source for maneuver " + m.spec.id);
   Cache condition(condition_source, "no configuration-level metric source");
   std::vector<Verdict> out;
   for (const auto& q : criteria.requirements) {
@@ -619,8 +651,8 @@ std::vector<Verdict> grade(const Criteria& criteria, const GradingContext& conte
       v.status = VerdictStatus::indeterminate;
       v.unit = ng->unit;
       v.comparator = ng->comparator;
-      const Conditions c{context.level, context.aircraft_class, context.category,
-                         context.flight_phase, context.speed_range, std::nullopt};
+      const Conditions c{context.level,        context.aircraft_class, context.category,
+                         context.flight_phase, context.speed_range,    std::nullopt};
       if (auto l = select_limit(ng->limits, ng->comparator, c)) v.limit = *l;
       v.reason = "not graded: " + ng->reason;
       out.push_back(std::move(v));

@@ -107,9 +107,12 @@ Selector read_selector(const TableReader& r, const LoadState& st) {
     s.speed_ranges.push_back(sr);
   }
   if (auto d = r.optional_string("direction")) {
-    if (*d == "adverse") s.direction = SideslipDirection::adverse;
-    else if (*d == "proverse") s.direction = SideslipDirection::proverse;
-    else r.fail(*r.find("direction"), "direction", "expected 'adverse' or 'proverse'");
+    if (*d == "adverse")
+      s.direction = SideslipDirection::adverse;
+    else if (*d == "proverse")
+      s.direction = SideslipDirection::proverse;
+    else
+      r.fail(*r.find("direction"), "direction", "expected 'adverse' or 'proverse'");
   }
   return s;
 }
@@ -124,8 +127,8 @@ void check_unambiguous(const std::vector<Row>& rows, const std::vector<const tom
   }
   std::vector<std::optional<SpeedRange>> speeds{std::nullopt};
   for (auto s : kAllSpeedRanges) speeds.emplace_back(s);
-  const std::optional<SideslipDirection> directions[] = {
-      std::nullopt, SideslipDirection::adverse, SideslipDirection::proverse};
+  const std::optional<SideslipDirection> directions[] = {std::nullopt, SideslipDirection::adverse,
+                                                         SideslipDirection::proverse};
   for (int level : st.levels) {
     for (auto cls : kAllClasses) {
       for (auto cat : kAllCategories) {
@@ -155,8 +158,9 @@ void check_unambiguous(const std::vector<Row>& rows, const std::vector<const tom
 std::string read_metric(const TableReader& r, std::string_view key) {
   auto id = r.string(key);
   if (!measure::find_metric(id)) {
-    r.fail(*r.find(key), key,
-           fmt::format("unknown metric '{}' (not in the metric registry, measure/metrics.hpp)", id));
+    r.fail(
+        *r.find(key), key,
+        fmt::format("unknown metric '{}' (not in the metric registry, measure/metrics.hpp)", id));
   }
   return id;
 }
@@ -179,9 +183,9 @@ std::string read_unit(const TableReader& r, const std::string& metric,
   if (divisor) {
     const auto d = measure::find_metric(*divisor);
     if (d && d->unit != "1") {
-      r.fail(*r.find("divide_by"), "divide_by",
-             fmt::format("the divisor must be dimensionless; '{}' has unit '{}'", *divisor,
-                         d->unit));
+      r.fail(
+          *r.find("divide_by"), "divide_by",
+          fmt::format("the divisor must be dimensionless; '{}' has unit '{}'", *divisor, d->unit));
     }
   }
   return unit;
@@ -454,8 +458,7 @@ NotGradedRule read_not_graded(const TableReader& r, const LoadState& st) {
   return n;
 }
 
-Requirement read_requirement(const toml::node& node, const std::string& path,
-                             const LoadState& st) {
+Requirement read_requirement(const toml::node& node, const std::string& path, const LoadState& st) {
   const auto& t = expect_table(node, st.file, path);
   const auto* kind_node = t.get("kind");
   if (!kind_node) {
@@ -488,8 +491,8 @@ Requirement read_requirement(const toml::node& node, const std::string& path,
   } else if (kind == "dutch_roll") {
     TableReader r(t, st.file, path,
                   {FQ_COMMON_KEYS, "damping_ratio_metric", "natural_frequency_metric",
-                   "bank_sideslip_ratio_metric", "governing_damping", "limits",
-                   "damping_ratio_cap", "frequency_increment"});
+                   "bank_sideslip_ratio_metric", "governing_damping", "limits", "damping_ratio_cap",
+                   "frequency_increment"});
     common(r);
     q.rule = read_dutch_roll(r, st);
   } else if (kind == "curve") {

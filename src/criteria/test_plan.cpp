@@ -18,10 +18,10 @@ std::vector<ManeuverSpec> parse_test_plan(const toml::array& plan, const std::st
   for (const auto& node : plan) {
     const std::string path = fmt::format("{}[{}]", key, index++);
     const auto& t = detail::expect_table(node, file, path);
-    detail::TableReader r(t, file, path,
-                          {"id", "kind", "purpose", "magnitude_deg", "start_s", "hold_s",
-                           "second_hold_s", "initial_bank_deg", "stop_bank_change_deg",
-                           "duration_s", "note"});
+    detail::TableReader r(
+        t, file, path,
+        {"id", "kind", "purpose", "magnitude_deg", "start_s", "hold_s", "second_hold_s",
+         "initial_bank_deg", "stop_bank_change_deg", "duration_s", "note"});
     ManeuverSpec m;
     m.id = r.string("id");
     if (m.id.empty()) r.fail(*r.find("id"), "id", "id must not be empty");
@@ -61,10 +61,9 @@ std::vector<ManeuverSpec> parse_test_plan(const toml::array& plan, const std::st
       m.start_s = finite("start_s", *v);
       if (m.start_s < 0) r.fail(*r.find("start_s"), "start_s", "must be >= 0");
     }
-    const bool timed = m.kind == ManeuverKind::rudder_pulse ||
-                       m.kind == ManeuverKind::aileron_pulse ||
-                       m.kind == ManeuverKind::rudder_doublet ||
-                       m.kind == ManeuverKind::aileron_doublet;
+    const bool timed =
+        m.kind == ManeuverKind::rudder_pulse || m.kind == ManeuverKind::aileron_pulse ||
+        m.kind == ManeuverKind::rudder_doublet || m.kind == ManeuverKind::aileron_doublet;
     const bool doublet =
         m.kind == ManeuverKind::rudder_doublet || m.kind == ManeuverKind::aileron_doublet;
     if (auto v = r.optional_number("hold_s")) {

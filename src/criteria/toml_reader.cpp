@@ -8,16 +8,26 @@ namespace fqcheck::criteria::detail {
 
 std::string_view node_type_name(const toml::node& n) {
   switch (n.type()) {
-    case toml::node_type::table: return "a table";
-    case toml::node_type::array: return "an array";
-    case toml::node_type::string: return "a string";
-    case toml::node_type::integer: return "an integer";
-    case toml::node_type::floating_point: return "a float";
-    case toml::node_type::boolean: return "a boolean";
-    case toml::node_type::date: return "a date";
-    case toml::node_type::time: return "a time";
-    case toml::node_type::date_time: return "a date-time";
-    case toml::node_type::none: return "nothing";
+    case toml::node_type::table:
+      return "a table";
+    case toml::node_type::array:
+      return "an array";
+    case toml::node_type::string:
+      return "a string";
+    case toml::node_type::integer:
+      return "an integer";
+    case toml::node_type::floating_point:
+      return "a float";
+    case toml::node_type::boolean:
+      return "a boolean";
+    case toml::node_type::date:
+      return "a date";
+    case toml::node_type::time:
+      return "a time";
+    case toml::node_type::date_time:
+      return "a date-time";
+    case toml::node_type::none:
+      return "nothing";
   }
   return "an unknown type";
 }
@@ -52,7 +62,9 @@ std::string TableReader::key_path(std::string_view key) const {
   return path_ + "." + std::string(key);
 }
 
-const toml::node* TableReader::find(std::string_view key) const { return table_.get(key); }
+const toml::node* TableReader::find(std::string_view key) const {
+  return table_.get(key);
+}
 
 void TableReader::fail(const toml::node& at, std::string_view key, const std::string& msg) const {
   throw InputError(location_of(at, file_, key_path(key)), msg);
@@ -144,8 +156,8 @@ std::vector<std::string> TableReader::strings(std::string_view key) const {
   if (!n) return {};
   if (n->is_string()) return {std::string(n->as_string()->get())};
   if (!n->is_array()) {
-    fail(*n, key, fmt::format("expected a string or an array of strings, got {}",
-                              node_type_name(*n)));
+    fail(*n, key,
+         fmt::format("expected a string or an array of strings, got {}", node_type_name(*n)));
   }
   std::vector<std::string> out;
   std::size_t i = 0;

@@ -1,6 +1,5 @@
 // Types and selection: names, comparators and margins, row matching, most-demanding rule.
 #include <catch2/catch.hpp>
-
 #include <cmath>
 
 #include "fqcheck/criteria/criteria.hpp"
@@ -36,10 +35,10 @@ TEST_CASE("criteria: comparators at, above and below the limit", "[criteria]") {
     double margin;
   };
   const Row rows[] = {
-      {">=", 1.4, 1.4, true, 0.0},  {">=", 1.39, 1.4, false, -0.01}, {">=", 1.5, 1.4, true, 0.1},
-      {"<=", 1.4, 1.4, true, 0.0},  {"<=", 1.41, 1.4, false, -0.01}, {"<=", 1.1, 1.4, true, 0.3},
-      {">", 20.0, 20.0, false, 0.0}, {">", 20.1, 20.0, true, 0.1},
-      {"<", 10.0, 10.0, false, 0.0}, {"<", 9.9, 10.0, true, 0.1},
+      {">=", 1.4, 1.4, true, 0.0},   {">=", 1.39, 1.4, false, -0.01}, {">=", 1.5, 1.4, true, 0.1},
+      {"<=", 1.4, 1.4, true, 0.0},   {"<=", 1.41, 1.4, false, -0.01}, {"<=", 1.1, 1.4, true, 0.3},
+      {">", 20.0, 20.0, false, 0.0}, {">", 20.1, 20.0, true, 0.1},    {"<", 10.0, 10.0, false, 0.0},
+      {"<", 9.9, 10.0, true, 0.1},
   };
   for (const auto& r : rows) {
     CAPTURE(r.symbol, r.value, r.limit);
@@ -61,8 +60,14 @@ TEST_CASE("criteria: selector matching and the most demanding row", "[criteria]"
   // 8785C Table VII, Level 1 (criteria.md B.3)
   std::vector<ScalarLimitRow> rows = {
       {{{1}, {AircraftClass::I, AircraftClass::IV}, {Category::A}, {}, {}, {}}, 1.0, ""},
-      {{{1}, {AircraftClass::II_L, AircraftClass::II_C, AircraftClass::III}, {Category::A}, {}, {}, {}},
-       1.4, ""},
+      {{{1},
+        {AircraftClass::II_L, AircraftClass::II_C, AircraftClass::III},
+        {Category::A},
+        {},
+        {},
+        {}},
+       1.4,
+       ""},
       {{{1}, {}, {Category::B}, {}, {}, {}}, 1.4, ""},
       {{{3}, {}, {}, {}, {}, {}}, 10.0, ""},
   };
@@ -101,8 +106,16 @@ TEST_CASE("criteria: selector matching and the most demanding row", "[criteria]"
 TEST_CASE("criteria: Dutch-roll rows combine column-wise", "[criteria]") {
   // 8785C Table VI: Class IV CO/GA row (no zeta omega) and the general Category A I,IV row
   std::vector<DutchRollLimitRow> rows = {
-      {{{1}, {AircraftClass::IV}, {Category::A}, {"CO", "GA"}, {}, {}}, 0.4, std::nullopt, 1.0, "a"},
-      {{{1}, {AircraftClass::I, AircraftClass::IV}, {Category::A}, {}, {}, {}}, 0.19, 0.35, 1.0, "b"},
+      {{{1}, {AircraftClass::IV}, {Category::A}, {"CO", "GA"}, {}, {}},
+       0.4,
+       std::nullopt,
+       1.0,
+       "a"},
+      {{{1}, {AircraftClass::I, AircraftClass::IV}, {Category::A}, {}, {}, {}},
+       0.19,
+       0.35,
+       1.0,
+       "b"},
   };
   Conditions c{1, AircraftClass::IV, Category::A, std::string("CO"), std::nullopt, std::nullopt};
   auto l = select_dutch_roll_limits(rows, c);

@@ -2,7 +2,6 @@
 // Figure 4/5 angle(p/beta) axis rule. Golden values are hand interpolations of the
 // criteria.md B.8 polylines.
 #include <catch2/catch.hpp>
-
 #include <cmath>
 
 #include "fqcheck/criteria/curve.hpp"
@@ -44,9 +43,9 @@ TEST_CASE("curve: periodic wrap-around at 0 / -360 deg", "[curve]") {
     double x, y;
   };
   // x + n * 360 must give the same value: 40 -> -320, -400 -> -40, 200 -> -160
-  const Row rows[] = {{0.0, 0.10},    {-360.0, 0.10}, {360.0, 0.10},  {40.0, 0.2875},
-                      {-320.0, 0.2875}, {-400.0, 0.10}, {200.0, 0.35},  {-520.0, 0.35},
-                      {720.0 - 160.0, 0.35}};
+  const Row rows[] = {{0.0, 0.10},    {-360.0, 0.10},   {360.0, 0.10},
+                      {40.0, 0.2875}, {-320.0, 0.2875}, {-400.0, 0.10},
+                      {200.0, 0.35},  {-520.0, 0.35},   {720.0 - 160.0, 0.35}};
   for (const auto& r : rows) {
     CAPTURE(r.x);
     CHECK(curve_value(c, r.x) == Approx(r.y).margin(1e-12));
@@ -113,8 +112,8 @@ TEST_CASE("curve: phase wrapping", "[curve]") {
   struct Row {
     double in, lag, lead;
   };
-  const Row rows[] = {{0, 0, 0},        {-360, 0, 0},     {10, -350, 10},   {-370, -10, 350},
-                      {-303, -303, 57}, {720, 0, 0},      {359, -1, 359},   {-1, -1, 359}};
+  const Row rows[] = {{0, 0, 0},        {-360, 0, 0}, {10, -350, 10}, {-370, -10, 350},
+                      {-303, -303, 57}, {720, 0, 0},  {359, -1, 359}, {-1, -1, 359}};
   for (const auto& r : rows) {
     CAPTURE(r.in);
     CHECK(wrap_phase_lag_deg(r.in) == Approx(r.lag).margin(1e-12));
@@ -127,17 +126,16 @@ TEST_CASE("curve: Figure 4/5 axis rule shifts psi_beta by 180 deg outside 45..22
     double psi, angle, x;
   };
   const Row rows[] = {
-      {-100, 100, -100},    // upper scale
-      {-100, 45, -100},     // boundary included
-      {-100, 225, -100},    // boundary included
-      {-100, 44.9, -280},   // lower scale
-      {-100, 225.1, -280},  // lower scale
-      {-100, 300, -280},
-      {-100, -60, -280},    // -60 == 300
-      {-300, 10, -120},     // -300 + 180 = -120
-      {-226, 92, -226},     // thesis Table VII C1 MC135: upper
-      {-158, 326, -338},    // thesis Table XIV PA MC135: lower, -158 + 180 = 22 -> -338
-      {-196, 4, -16},       // thesis Table XIV PA YD: lower
+      {-100, 100, -100},                       // upper scale
+      {-100, 45, -100},                        // boundary included
+      {-100, 225, -100},                       // boundary included
+      {-100, 44.9, -280},                      // lower scale
+      {-100, 225.1, -280},                     // lower scale
+      {-100, 300, -280},   {-100, -60, -280},  // -60 == 300
+      {-300, 10, -120},                        // -300 + 180 = -120
+      {-226, 92, -226},                        // thesis Table VII C1 MC135: upper
+      {-158, 326, -338},  // thesis Table XIV PA MC135: lower, -158 + 180 = 22 -> -338
+      {-196, 4, -16},     // thesis Table XIV PA YD: lower
   };
   for (const auto& r : rows) {
     CAPTURE(r.psi, r.angle);

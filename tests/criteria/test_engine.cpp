@@ -2,7 +2,6 @@
 // computations from the criteria.md tables and curves, and the thesis's own judgments
 // (thesis-tables.md); no value is taken from the program's output.
 #include <catch2/catch.hpp>
-
 #include <cmath>
 #include <map>
 #include <string>
@@ -249,7 +248,8 @@ TEST_CASE("engine/thesis: Dutch roll (Tables V, VIII, XII)", "[engine][thesis]")
   // PA YD in detail: required zeta .35/.585 = .598, margin .23 - .598
   FakeSource src;
   src.set("dutch_roll_damping_ratio", .230).set("dutch_roll_natural_frequency", .585);
-  const auto v = find(run(c, {}, plan("rudder_doublet_5"), src), "8785A-3.3.1.1", "rudder_doublet_5");
+  const auto v =
+      find(run(c, {}, plan("rudder_doublet_5"), src), "8785A-3.3.1.1", "rudder_doublet_5");
   CHECK(v.metric == "dutch_roll_damping_ratio");
   CHECK(v.limit == Approx(0.35 / 0.585));
   CHECK(v.margin == Approx(0.230 - 0.35 / 0.585));
@@ -265,7 +265,8 @@ TEST_CASE("engine/thesis: large steps (Tables VI, XIII)", "[engine][thesis]") {
   };
   const Row rows[] = {
       {"C1 MC135 20", 82.5, 3.50, .351, VerdictStatus::pass, VerdictStatus::pass},  // 9.97 K
-      {"PA MC135 20", 25.0, 16.50, .734, VerdictStatus::pass, VerdictStatus::fail},  // 25 % at limit; 22.5 K
+      {"PA MC135 20", 25.0, 16.50, .734, VerdictStatus::pass,
+       VerdictStatus::fail},  // 25 % at limit; 22.5 K
       {"PA YD 20", 7.3, 17.00, 1.000, VerdictStatus::fail, VerdictStatus::fail},
       {"PA SAS 15", 96.7, 5.50, .735, VerdictStatus::pass, VerdictStatus::pass},
   };
@@ -287,7 +288,8 @@ TEST_CASE("engine/thesis: large steps (Tables VI, XIII)", "[engine][thesis]") {
   }
   // 8785A: one limit regardless of direction (decision): a proverse 4 deg / .5 = 8 passes
   FakeSource src;
-  src.set("sideslip_at_90deg_bank_change", -4.0).set("roll_performance_ratio", .5)
+  src.set("sideslip_at_90deg_bank_change", -4.0)
+      .set("roll_performance_ratio", .5)
       .set("roll_rate_first_minimum_ratio", 50);
   const auto v = find(run(c, {}, plan("aileron_step_15"), src), "8785A-3.3.2.4", "aileron_step_15");
   CHECK(v.status == VerdictStatus::pass);
@@ -417,7 +419,7 @@ TEST_CASE("engine/8785C: omega^2 |phi/beta| > 20 raises the minimum zeta omega",
   const Row rows[] = {
       {0.30, 10.0, VerdictStatus::fail, 0.315, 2},
       {0.32, 10.0, VerdictStatus::pass, 0.315, 1},
-      {0.30, 4.0, VerdictStatus::pass, 0.19, 1},   // 16 < 20: no increment
+      {0.30, 4.0, VerdictStatus::pass, 0.19, 1},     // 16 < 20: no increment
       {0.30, -10.0, VerdictStatus::fail, 0.315, 2},  // |phi/beta|
   };
   for (const auto& r : rows) {
@@ -464,10 +466,14 @@ TEST_CASE("engine/8785C: Table VI rows by Class, Category and flight phase", "[e
   };
   const Row rows[] = {
       {AircraftClass::IV, Category::A, std::string("CO"), 0.38, 1.2, VerdictStatus::fail, 0.4, 1.0},
-      {AircraftClass::IV, Category::A, std::string("RC"), 0.38, 1.2, VerdictStatus::pass, 0.35 / 1.2, 1.0},
-      {AircraftClass::IV, Category::C, std::nullopt, 0.2, 0.9, VerdictStatus::fail, 0.15 / 0.9, 1.0},
-      {AircraftClass::III, Category::C, std::nullopt, 0.2, 0.9, VerdictStatus::pass, 0.10 / 0.9, 0.4},
-      {AircraftClass::III, Category::B, std::nullopt, 0.1, 0.35, VerdictStatus::fail, 0.15 / 0.35, 0.4},
+      {AircraftClass::IV, Category::A, std::string("RC"), 0.38, 1.2, VerdictStatus::pass,
+       0.35 / 1.2, 1.0},
+      {AircraftClass::IV, Category::C, std::nullopt, 0.2, 0.9, VerdictStatus::fail, 0.15 / 0.9,
+       1.0},
+      {AircraftClass::III, Category::C, std::nullopt, 0.2, 0.9, VerdictStatus::pass, 0.10 / 0.9,
+       0.4},
+      {AircraftClass::III, Category::B, std::nullopt, 0.1, 0.35, VerdictStatus::fail, 0.15 / 0.35,
+       0.4},
   };
   for (const auto& r : rows) {
     CAPTURE(aircraft_class_name(r.cls), category_name(r.cat), r.zeta, r.omega);
@@ -504,7 +510,8 @@ TEST_CASE("engine/8785C: first-minimum ratio and spiral comparators at the limit
     FakeSource roll, spiral;
     roll.set("roll_rate_first_minimum_ratio", r.ratio);
     spiral.set("spiral_time_to_double", r.t2);
-    std::vector<ManeuverInput> in{{plan("aileron_step_20"), &roll}, {plan("bank_release_20"), &spiral}};
+    std::vector<ManeuverInput> in{{plan("aileron_step_20"), &roll},
+                                  {plan("bank_release_20"), &spiral}};
     const auto vs = grade(c, ctx_c(AircraftClass::III, Category::B), in, nullptr);
     const auto& vr = find(vs, "8785C-3.3.2.2", "aileron_step_20");
     CHECK(vr.status == r.roll);
@@ -516,8 +523,9 @@ TEST_CASE("engine/8785C: first-minimum ratio and spiral comparators at the limit
   // 3.3.2.2 has no Level 3 limit
   FakeSource roll;
   roll.set("roll_rate_first_minimum_ratio", 30.0);
-  const auto v = find(run(c, ctx_c(AircraftClass::III, Category::B, 3), plan("aileron_step_20"), roll),
-                      "8785C-3.3.2.2", "aileron_step_20");
+  const auto v =
+      find(run(c, ctx_c(AircraftClass::III, Category::B, 3), plan("aileron_step_20"), roll),
+           "8785C-3.3.2.2", "aileron_step_20");
   CHECK(v.status == VerdictStatus::not_applicable);
   CHECK_THAT(v.reason, Catch::Contains("no limit"));
 }
@@ -531,15 +539,15 @@ TEST_CASE("engine/8785C: Figure 4 axis shift and wrap-around", "[engine]") {
     VerdictStatus status;
   };
   const Row rows[] = {
-      {0.3, -100, 100, 0.10, VerdictStatus::fail},           // upper scale, flat part
-      {0.3, -100, 300, 0.5375, VerdictStatus::pass},         // lower: x = -280
-      {0.3, -100, -60, 0.5375, VerdictStatus::pass},         // -60 = 300 deg lead
-      {0.3, -100, 45, 0.10, VerdictStatus::fail},            // boundary: upper scale
+      {0.3, -100, 100, 0.10, VerdictStatus::fail},    // upper scale, flat part
+      {0.3, -100, 300, 0.5375, VerdictStatus::pass},  // lower: x = -280
+      {0.3, -100, -60, 0.5375, VerdictStatus::pass},  // -60 = 300 deg lead
+      {0.3, -100, 45, 0.10, VerdictStatus::fail},     // boundary: upper scale
       {0.3, -100, 44, 0.5375, VerdictStatus::pass},
-      {0.15, 20, 100, 0.1625, VerdictStatus::pass},          // +20 wraps to -340
+      {0.15, 20, 100, 0.1625, VerdictStatus::pass},  // +20 wraps to -340
       {0.17, 20, 100, 0.1625, VerdictStatus::fail},
-      {0.15, -380, 100, 0.10, VerdictStatus::fail},          // -380 wraps to -20
-      {0.6, -235, 100, 0.60, VerdictStatus::pass},           // on the plateau: on the curve passes
+      {0.15, -380, 100, 0.10, VerdictStatus::fail},  // -380 wraps to -20
+      {0.6, -235, 100, 0.60, VerdictStatus::pass},   // on the plateau: on the curve passes
   };
   for (const auto& r : rows) {
     CAPTURE(r.y, r.psi, r.angle);
@@ -548,7 +556,8 @@ TEST_CASE("engine/8785C: Figure 4 axis shift and wrap-around", "[engine]") {
         .set("sideslip_phase", r.psi)
         .set("roll_rate_sideslip_phase", r.angle)
         .set("small_input_bank_change", 30.0);
-    const auto v = find(run(c, ctx, plan("aileron_step_6"), src), "8785C-3.3.2.2.1", "aileron_step_6");
+    const auto v =
+        find(run(c, ctx, plan("aileron_step_6"), src), "8785C-3.3.2.2.1", "aileron_step_6");
     CHECK(v.status == r.status);
     CHECK(v.limit == Approx(r.limit));
     CHECK(v.margin == Approx(r.limit - r.y));
@@ -575,7 +584,8 @@ TEST_CASE("engine/8785C: the '#' logic queries psi_beta only when needed", "[eng
       {Category::B, 0.70, 1, VerdictStatus::fail, std::nullopt},
       // Category C: bottom curve (.05 .. .25) at L1, middle at L2
       {Category::C, 0.04, 0, VerdictStatus::pass, 1},
-      {Category::C, 0.30, 1, VerdictStatus::fail, std::nullopt},  // > .25: L1 all; L2 needs psi (.1 at -60)
+      {Category::C, 0.30, 1, VerdictStatus::fail,
+       std::nullopt},  // > .25: L1 all; L2 needs psi (.1 at -60)
   };
   for (const auto& r : rows) {
     CAPTURE(category_name(r.cat), r.y);
@@ -622,8 +632,11 @@ TEST_CASE("engine: indeterminate measurements never pass", "[engine]") {
   SECTION("angle p/beta when psi_beta is needed") {
     const auto c = only(crit_a(), {"8785A-3.3.2.2.1"});
     FakeSource src;
-    src.set("roll_rate_oscillation_ratio", 0.3).set("sideslip_phase", -235).set("small_input_bank_change", 10);
-    const auto v = find(run(c, {}, plan("aileron_step_6"), src), "8785A-3.3.2.2.1", "aileron_step_6");
+    src.set("roll_rate_oscillation_ratio", 0.3)
+        .set("sideslip_phase", -235)
+        .set("small_input_bank_change", 10);
+    const auto v =
+        find(run(c, {}, plan("aileron_step_6"), src), "8785A-3.3.2.2.1", "aileron_step_6");
     CHECK(v.status == VerdictStatus::indeterminate);
   }
   SECTION("k, or a non-positive k") {
@@ -631,12 +644,14 @@ TEST_CASE("engine: indeterminate measurements never pass", "[engine]") {
     for (double k : {0.0, -0.2}) {
       FakeSource src;
       src.set("sideslip_at_90deg_bank_change", 1.0).set("roll_performance_ratio", k);
-      const auto v = find(run(c, {}, plan("aileron_step_20"), src), "8785A-3.3.2.4", "aileron_step_20");
+      const auto v =
+          find(run(c, {}, plan("aileron_step_20"), src), "8785A-3.3.2.4", "aileron_step_20");
       CHECK(v.status == VerdictStatus::indeterminate);
     }
     FakeSource src;
     src.set("sideslip_at_90deg_bank_change", 1.0);
-    const auto v = find(run(c, {}, plan("aileron_step_20"), src), "8785A-3.3.2.4", "aileron_step_20");
+    const auto v =
+        find(run(c, {}, plan("aileron_step_20"), src), "8785A-3.3.2.4", "aileron_step_20");
     CHECK(v.status == VerdictStatus::indeterminate);
   }
   SECTION("a damping ratio, a null source, a NaN reported as measured") {
@@ -677,13 +692,15 @@ TEST_CASE("engine: small-input applicability and not_applicable", "[engine]") {
   SECTION("exactly 60 deg: applicable") {
     FakeSource src;
     src.set("small_input_bank_change", 60.0).set("roll_rate_oscillation_ratio", 0.05);
-    const auto v = find(run(c, ctx, plan("aileron_step_6"), src), "8785C-3.3.2.2.1", "aileron_step_6");
+    const auto v =
+        find(run(c, ctx, plan("aileron_step_6"), src), "8785C-3.3.2.2.1", "aileron_step_6");
     CHECK(v.status == VerdictStatus::pass);
   }
   SECTION("applicability unknown: graded, and said so") {
     FakeSource src;
     src.set("roll_rate_oscillation_ratio", 0.05);
-    const auto v = find(run(c, ctx, plan("aileron_step_6"), src), "8785C-3.3.2.2.1", "aileron_step_6");
+    const auto v =
+        find(run(c, ctx, plan("aileron_step_6"), src), "8785C-3.3.2.2.1", "aileron_step_6");
     CHECK(v.status == VerdictStatus::pass);
     CHECK(has_note(v, "applicability not established"));
   }
@@ -710,7 +727,8 @@ TEST_CASE("engine/8785C: k uses the roll performance of the Class, Category, Lev
     FakeSource src;
     src.set("sideslip_at_90deg_bank_change", 3.0);
     src.k_by_time_s = {{2.0, 0.25}, {3.3, 0.4}};  // L1: 3/.25 = 12 > 10; L2: 3/.4 = 7.5 < 15
-    const auto v = find(run(c, ctx, plan("aileron_step_20"), src), "8785C-3.3.2.4", "aileron_step_20");
+    const auto v =
+        find(run(c, ctx, plan("aileron_step_20"), src), "8785C-3.3.2.4", "aileron_step_20");
     CHECK(v.status == VerdictStatus::fail);
     CHECK(v.value == Approx(12.0));
     CHECK(v.limit == 10.0);
@@ -729,15 +747,17 @@ TEST_CASE("engine/8785C: k uses the roll performance of the Class, Category, Lev
     FakeSource src;
     src.set("sideslip_at_90deg_bank_change", 3.0);
     src.k_by_time_s = {{1.7, 0.5}};
-    const auto v = find(run(c, ctx, plan("aileron_step_20"), src), "8785C-3.3.2.4", "aileron_step_20");
+    const auto v =
+        find(run(c, ctx, plan("aileron_step_20"), src), "8785C-3.3.2.4", "aileron_step_20");
     CHECK(v.status == VerdictStatus::pass);
     CHECK(src.queries[1].roll_performance == RollPerformanceRequirement{90.0, 1.7});
   }
   SECTION("Class III without a speed range: indeterminate, names the reason") {
     FakeSource src;
     src.set("sideslip_at_90deg_bank_change", 3.0).set("roll_performance_ratio", 0.5);
-    const auto v = find(run(c, ctx_c(AircraftClass::III, Category::B), plan("aileron_step_20"), src),
-                        "8785C-3.3.2.4", "aileron_step_20");
+    const auto v =
+        find(run(c, ctx_c(AircraftClass::III, Category::B), plan("aileron_step_20"), src),
+             "8785C-3.3.2.4", "aileron_step_20");
     CHECK(v.status == VerdictStatus::indeterminate);
     CHECK_THAT(v.reason, Catch::Contains("speed range"));
     CHECK(src.count("roll_performance_ratio") == 0);
@@ -746,8 +766,9 @@ TEST_CASE("engine/8785C: k uses the roll performance of the Class, Category, Lev
     FakeSource src;
     src.set("sideslip_at_90deg_bank_change", 3.0);
     src.k_by_time_s = {{2.5, 0.5}};
-    const auto v = find(run(c, ctx_c(AircraftClass::III, Category::C), plan("aileron_step_20"), src),
-                        "8785C-3.3.2.4", "aileron_step_20");
+    const auto v =
+        find(run(c, ctx_c(AircraftClass::III, Category::C), plan("aileron_step_20"), src),
+             "8785C-3.3.2.4", "aileron_step_20");
     CHECK(v.status == VerdictStatus::pass);
     CHECK(v.value == Approx(6.0));
   }
@@ -763,11 +784,11 @@ TEST_CASE("engine/8785C: adverse and proverse sideslip limits (3.3.2.4)", "[engi
   };
   // k = .5 (Category C: 30 deg in 2.5 s at every Level... L2 4.0 s also .5 here)
   const Row rows[] = {
-      {20, 2.5, VerdictStatus::pass, 10.0, 1},          // adverse 5 < 10
+      {20, 2.5, VerdictStatus::pass, 10.0, 1},             // adverse 5 < 10
       {20, -2.5, VerdictStatus::fail, 3.0, std::nullopt},  // proverse 5 > 3 (L2 4)
-      {20, -1.0, VerdictStatus::pass, 3.0, 1},          // proverse 2 < 3
-      {-20, -2.5, VerdictStatus::pass, 10.0, 1},        // left command, left sideslip: adverse
-      {20, 5.0, VerdictStatus::fail, 10.0, 2},          // adverse 10, strict "<"; L2 15
+      {20, -1.0, VerdictStatus::pass, 3.0, 1},             // proverse 2 < 3
+      {-20, -2.5, VerdictStatus::pass, 10.0, 1},           // left command, left sideslip: adverse
+      {20, 5.0, VerdictStatus::fail, 10.0, 2},             // adverse 10, strict "<"; L2 15
   };
   for (const auto& r : rows) {
     CAPTURE(r.command, r.beta);
@@ -810,7 +831,8 @@ TEST_CASE("engine: curve reading band policy (criteria.md B.8)", "[engine]") {
         .set("sideslip_phase", -60)  // flat part of the middle curve, .10
         .set("roll_rate_sideslip_phase", 100)
         .set("small_input_bank_change", 10);
-    const auto v = find(run(c, ctx, plan("aileron_step_6"), src), "8785C-3.3.2.2.1", "aileron_step_6");
+    const auto v =
+        find(run(c, ctx, plan("aileron_step_6"), src), "8785C-3.3.2.2.1", "aileron_step_6");
     CHECK(v.status == r.status);
     CHECK(src.count("sideslip_phase") == r.psi_queries);
     if (r.policy == CurveBandPolicy::grade_nominal) CHECK(has_note(v, "uncertainty"));
@@ -832,16 +854,19 @@ TEST_CASE("engine/8785C: Figure 6, Delta beta / k by Category", "[engine]") {
       {Category::A, 0.5, -60, VerdictStatus::fail, 2.0, 1},
       {Category::A, 0.5, -235, VerdictStatus::pass, 6.0, 1},
       {Category::A, 0.5, -165, VerdictStatus::pass, 2.0 + 35.0 / 70.0 * 4.0, 1},  // rise -130..-200
-      {Category::B, -0.5, -235, VerdictStatus::pass, 3.0, 0},  // |Delta beta|
+      {Category::B, -0.5, -235, VerdictStatus::pass, 3.0, 0},                     // |Delta beta|
   };
   for (const auto& r : rows) {
     CAPTURE(category_name(r.cat), r.dbeta, r.psi);
     FakeSource src;
-    src.set("sideslip_max_change", r.dbeta).set("sideslip_phase", r.psi).set("small_input_bank_change", 10);
+    src.set("sideslip_max_change", r.dbeta)
+        .set("sideslip_phase", r.psi)
+        .set("small_input_bank_change", 10);
     src.k_by_time_s = {{1.5, 0.2}, {2.0, 0.2}, {2.5, 0.2}};
     auto ctx = ctx_c(AircraftClass::III, r.cat);
     ctx.speed_range = SpeedRange::M;
-    const auto v = find(run(c, ctx, plan("aileron_step_6"), src), "8785C-3.3.2.4.1", "aileron_step_6");
+    const auto v =
+        find(run(c, ctx, plan("aileron_step_6"), src), "8785C-3.3.2.4.1", "aileron_step_6");
     CHECK(v.status == r.status);
     CHECK(v.limit == Approx(r.limit));
     CHECK(v.value == Approx(2.5));
@@ -856,11 +881,12 @@ TEST_CASE("engine: aggregates, missing maneuvers and not-graded requirements", "
   FakeSource s6, s4, s2;
   s6.set("small_input_bank_change", 70).set("roll_rate_oscillation_ratio", 0.05);  // n/a
   s4.set("small_input_bank_change", 10).set("roll_rate_oscillation_ratio", 0.05);  // pass L1
-  s2.set("small_input_bank_change", 10).set("roll_rate_oscillation_ratio", 0.15)   // L1 fail
-      .set("sideslip_phase", -60).set("roll_rate_sideslip_phase", 100);             // L2 pass
-  std::vector<ManeuverInput> in{{plan("aileron_step_6"), &s6},
-                                {plan("aileron_step_4"), &s4},
-                                {plan("aileron_step_2"), &s2}};
+  s2.set("small_input_bank_change", 10)
+      .set("roll_rate_oscillation_ratio", 0.15)  // L1 fail
+      .set("sideslip_phase", -60)
+      .set("roll_rate_sideslip_phase", 100);  // L2 pass
+  std::vector<ManeuverInput> in{
+      {plan("aileron_step_6"), &s6}, {plan("aileron_step_4"), &s4}, {plan("aileron_step_2"), &s2}};
   const auto only4 = only(c, {"8785C-3.3.2.2.1"});
   auto vs = grade(only4, ctx, in, nullptr);
   REQUIRE(vs.size() == 4);  // three maneuvers and the aggregate

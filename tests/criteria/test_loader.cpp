@@ -1,7 +1,6 @@
 // Loading the shipped criteria files (values checked against criteria.md) and the failure
 // paths: each error names file:line:column and the key.
 #include <catch2/catch.hpp>
-
 #include <string>
 
 #include "fqcheck/core/error.hpp"
@@ -11,7 +10,9 @@ using namespace fqcheck;
 using namespace fqcheck::criteria;
 
 namespace {
-std::string shipped(const char* name) { return std::string(FQCHECK_SOURCE_DIR) + "/criteria/" + name; }
+std::string shipped(const char* name) {
+  return std::string(FQCHECK_SOURCE_DIR) + "/criteria/" + name;
+}
 
 Conditions at(int level, AircraftClass c, Category k, std::optional<SpeedRange> s = {}) {
   return Conditions{level, c, k, std::nullopt, s, std::nullopt};
@@ -19,25 +20,25 @@ Conditions at(int level, AircraftClass c, Category k, std::optional<SpeedRange> 
 
 // A minimal valid file; line numbers of the keys are used by the failure tests.
 const std::string kBase =
-    "schema = \"fqcheck-criteria/1\"\n"   // 1
-    "id = \"t\"\n"                         // 2
-    "spec = \"TEST\"\n"                    // 3
-    "title = \"t\"\n"                      // 4
-    "source = \"s\"\n"                     // 5
-    "levels = [1, 2]\n"                    // 6
-    "\n"                                   // 7
-    "[[requirement]]\n"                    // 8
-    "id = \"r1\"\n"                        // 9
-    "paragraph = \"3.3.1.2\"\n"            // 10
-    "title = \"roll mode\"\n"              // 11
-    "text = \"t\"\n"                       // 12
-    "source = \"s\"\n"                     // 13
-    "kind = \"threshold\"\n"               // 14
-    "purposes = [\"roll_mode\"]\n"         // 15
+    "schema = \"fqcheck-criteria/1\"\n"       // 1
+    "id = \"t\"\n"                            // 2
+    "spec = \"TEST\"\n"                       // 3
+    "title = \"t\"\n"                         // 4
+    "source = \"s\"\n"                        // 5
+    "levels = [1, 2]\n"                       // 6
+    "\n"                                      // 7
+    "[[requirement]]\n"                       // 8
+    "id = \"r1\"\n"                           // 9
+    "paragraph = \"3.3.1.2\"\n"               // 10
+    "title = \"roll mode\"\n"                 // 11
+    "text = \"t\"\n"                          // 12
+    "source = \"s\"\n"                        // 13
+    "kind = \"threshold\"\n"                  // 14
+    "purposes = [\"roll_mode\"]\n"            // 15
     "metric = \"roll_mode_time_constant\"\n"  // 16
-    "unit = \"s\"\n"                       // 17
-    "comparator = \"<=\"\n"                // 18
-    "limit = 1.4\n";                       // 19
+    "unit = \"s\"\n"                          // 17
+    "comparator = \"<=\"\n"                   // 18
+    "limit = 1.4\n";                          // 19
 
 std::string replace(std::string text, const std::string& from, const std::string& to) {
   const auto pos = text.find(from);
@@ -49,14 +50,14 @@ std::string replace(std::string text, const std::string& from, const std::string
 // A curve requirement appended to a base without the threshold requirement's limit.
 const std::string kCurveTail =
     "\n"
-    "[curves.c]\n"                                                            // +2
+    "[curves.c]\n"  // +2
     "x_unit = \"deg\"\n"
     "y_unit = \"1\"\n"
-    "points = [[0.0, 0.1], [-120.0, 0.1], [-200.0, 0.6], [-360.0, 0.1]]\n"    // +5
+    "points = [[0.0, 0.1], [-120.0, 0.1], [-200.0, 0.6], [-360.0, 0.1]]\n"  // +5
     "period = 360.0\n"
     "source = \"s\"\n"
     "\n"
-    "[[requirement]]\n"                                                       // +9
+    "[[requirement]]\n"  // +9
     "id = \"r2\"\n"
     "paragraph = \"3.3.2.2.1\"\n"
     "title = \"t\"\n"
@@ -67,7 +68,7 @@ const std::string kCurveTail =
     "metric = \"roll_rate_oscillation_ratio\"\n"
     "unit = \"1\"\n"
     "phase_metric = \"sideslip_phase\"\n"
-    "limits = [ { level = 1, curve = \"c\" } ]\n";                         // +20
+    "limits = [ { level = 1, curve = \"c\" } ]\n";  // +20
 
 InputError load_error(const std::string& text) {
   try {
@@ -98,7 +99,7 @@ TEST_CASE("loader: MIL-F-8785A as applied in the thesis", "[loader]") {
   CHECK(c.spec == "MIL-F-8785A");
   CHECK(c.levels == std::vector<int>{1});
   REQUIRE(c.requirements.size() == 7);
-  const char* ids[] = {"8785A-3.3.1.1", "8785A-3.3.1.2", "8785A-3.3.1.3", "8785A-3.3.2.2",
+  const char* ids[] = {"8785A-3.3.1.1",   "8785A-3.3.1.2", "8785A-3.3.1.3",  "8785A-3.3.2.2",
                        "8785A-3.3.2.2.1", "8785A-3.3.2.4", "8785A-3.3.2.4.1"};
   for (std::size_t i = 0; i < 7; ++i) CHECK(c.requirements[i].id == ids[i]);
   // Table III Req. 1 with the documented omega_nd,min = 0.4 decision (criteria.md A.2)
@@ -108,12 +109,13 @@ TEST_CASE("loader: MIL-F-8785A as applied in the thesis", "[loader]") {
   CHECK(l->min_damping_ratio == 0.19);
   CHECK(*l->min_damping_frequency_product_rad_s == 0.35);
   CHECK(l->min_natural_frequency_rad_s == 0.4);
-  CHECK_THAT(find_requirement(c, "8785A-3.3.1.1")->decision, Catch::Contains("0.60") &&
-                                                                 Catch::Contains("0.65"));
+  CHECK_THAT(find_requirement(c, "8785A-3.3.1.1")->decision,
+             Catch::Contains("0.60") && Catch::Contains("0.65"));
   CHECK_FALSE(dr.cap);
   CHECK_FALSE(dr.increment);
   // K = phi(2 s) / 30 deg (criteria.md A.3)
-  const auto* rp = select_roll_performance(c.roll_performance, at(1, AircraftClass::III, Category::B));
+  const auto* rp =
+      select_roll_performance(c.roll_performance, at(1, AircraftClass::III, Category::B));
   REQUIRE(rp);
   CHECK(rp->bank_deg == 30.0);
   CHECK(rp->time_s == 2.0);
@@ -146,10 +148,11 @@ TEST_CASE("loader: MIL-F-8785C tables by Level, Class and Category", "[loader]")
     K cat;
     double limit;
   };
-  const TauRow taus[] = {{1, AC::I, K::A, 1.0},   {1, AC::IV, K::A, 1.0},  {1, AC::II_L, K::A, 1.4},
-                         {1, AC::III, K::B, 1.4}, {1, AC::II_C, K::C, 1.0}, {1, AC::II_L, K::C, 1.4},
-                         {2, AC::IV, K::C, 1.4},  {2, AC::III, K::C, 3.0}, {2, AC::I, K::B, 3.0},
-                         {3, AC::IV, K::A, 10.0}};
+  const TauRow taus[] = {{1, AC::I, K::A, 1.0},    {1, AC::IV, K::A, 1.0},
+                         {1, AC::II_L, K::A, 1.4}, {1, AC::III, K::B, 1.4},
+                         {1, AC::II_C, K::C, 1.0}, {1, AC::II_L, K::C, 1.4},
+                         {2, AC::IV, K::C, 1.4},   {2, AC::III, K::C, 3.0},
+                         {2, AC::I, K::B, 3.0},    {3, AC::IV, K::A, 10.0}};
   for (const auto& r : taus) {
     CAPTURE(r.level, aircraft_class_name(r.cls), category_name(r.cat));
     CHECK(*select_limit(tau.limits, tau.comparator, at(r.level, r.cls, r.cat)) == r.limit);
@@ -219,12 +222,14 @@ TEST_CASE("loader: MIL-F-8785C tables by Level, Class and Category", "[loader]")
   };
   for (const auto& r : rps) {
     CAPTURE(r.level, aircraft_class_name(r.cls), category_name(r.cat));
-    const auto* row = select_roll_performance(c.roll_performance, at(r.level, r.cls, r.cat, r.speed));
+    const auto* row =
+        select_roll_performance(c.roll_performance, at(r.level, r.cls, r.cat, r.speed));
     REQUIRE(row);
     CHECK(row->bank_deg == r.bank);
     CHECK(row->time_s == r.time);
   }
-  CHECK(select_roll_performance(c.roll_performance, at(1, AC::III, K::B)) == nullptr);  // needs speed
+  CHECK(select_roll_performance(c.roll_performance, at(1, AC::III, K::B)) ==
+        nullptr);  // needs speed
   CHECK(std::holds_alternative<NotGradedRule>(find_requirement(c, "8785C-3.3.1.4")->rule));
   CHECK(c.test_plan.size() == 9);
 }
@@ -256,8 +261,9 @@ TEST_CASE("loader: failures name file:line:column and the key", "[loader]") {
        "unknown comparator"},
       {"undeclared Level", replace(kBase, "limit = 1.4", "limits = [ { level = 3, value = 1.0 } ]"),
        19, 22, "requirement[0].limits[0].level", "Level 3"},
-      {"unknown Class", replace(kBase, "limit = 1.4", "limits = [ { class = \"V\", value = 1.0 } ]"),
-       19, 0, "requirement[0].limits[0].class", "unknown aircraft Class 'V'"},
+      {"unknown Class",
+       replace(kBase, "limit = 1.4", "limits = [ { class = \"V\", value = 1.0 } ]"), 19, 0,
+       "requirement[0].limits[0].class", "unknown aircraft Class 'V'"},
       {"unknown kind", replace(kBase, "\"threshold\"", "\"band\""), 14, 8, "requirement[0].kind",
        "unknown requirement kind"},
       {"missing kind", replace(kBase, "kind = \"threshold\"\n", ""), 8, 0, "requirement[0].kind",
@@ -266,17 +272,19 @@ TEST_CASE("loader: failures name file:line:column and the key", "[loader]") {
        "unsupported schema"},
       {"duplicate id", kBase + "\n" + kBase.substr(kBase.find("[[requirement]]")), 22, 6,
        "requirement[1].id", "duplicate requirement id"},
-      {"non-monotonic curve x", no_limit + "limit = 1.4\n" +
-                                    replace(kCurveTail, "[-200.0, 0.6]", "[-100.0, 0.6]"),
-       24, 38, "curves.c.points[2]", "not strictly monotonic"},
-      {"periodic curve not continuous", no_limit + "limit = 1.4\n" +
-                                            replace(kCurveTail, "[-360.0, 0.1]", "[-360.0, 0.2]"),
-       24, 10, "curves.c.points", "continuous"},
-      {"unknown curve", no_limit + "limit = 1.4\n" + replace(kCurveTail, "curve = \"c\"", "curve = \"d\""),
-       39, 0, "requirement[1].limits[0].curve", "unknown curve 'd'"},
-      {"overlapping curve rows", no_limit + "limit = 1.4\n" +
-                                     replace(kCurveTail, "{ level = 1, curve = \"c\" }",
-                                             "{ level = 1, curve = \"c\" }, { category = \"B\", curve = \"c\" }"),
+      {"non-monotonic curve x",
+       no_limit + "limit = 1.4\n" + replace(kCurveTail, "[-200.0, 0.6]", "[-100.0, 0.6]"), 24, 38,
+       "curves.c.points[2]", "not strictly monotonic"},
+      {"periodic curve not continuous",
+       no_limit + "limit = 1.4\n" + replace(kCurveTail, "[-360.0, 0.1]", "[-360.0, 0.2]"), 24, 10,
+       "curves.c.points", "continuous"},
+      {"unknown curve",
+       no_limit + "limit = 1.4\n" + replace(kCurveTail, "curve = \"c\"", "curve = \"d\""), 39, 0,
+       "requirement[1].limits[0].curve", "unknown curve 'd'"},
+      {"overlapping curve rows",
+       no_limit + "limit = 1.4\n" +
+           replace(kCurveTail, "{ level = 1, curve = \"c\" }",
+                   "{ level = 1, curve = \"c\" }, { category = \"B\", curve = \"c\" }"),
        39, 0, "requirement[1].limits[1]", "both apply"},
       {"k without roll performance", kBase + "divide_by = \"roll_performance_ratio\"\n", 20, 13,
        "requirement[0].divide_by", "[[roll_performance]]"},
@@ -291,7 +299,8 @@ TEST_CASE("loader: failures name file:line:column and the key", "[loader]") {
     CHECK(e.where().key == r.key);
     CHECK_THAT(e.message(), Catch::Contains(r.message));
     // the formatted message carries all of it
-    CHECK_THAT(std::string(e.what()), Catch::StartsWith("test.toml:" + std::to_string(r.line) + ":"));
+    CHECK_THAT(std::string(e.what()),
+               Catch::StartsWith("test.toml:" + std::to_string(r.line) + ":"));
   }
 }
 

@@ -1,6 +1,5 @@
 // Test-plan parsing: the shipped plans equal fqcheck::default_test_plan(); failure paths.
 #include <catch2/catch.hpp>
-
 #include <cmath>
 #include <string>
 
@@ -26,7 +25,9 @@ InputError parse_error(const std::string& text) {
   throw;  // unreachable
 }
 
-bool same_number(double a, double b) { return (std::isnan(a) && std::isnan(b)) || a == b; }
+bool same_number(double a, double b) {
+  return (std::isnan(a) && std::isnan(b)) || a == b;
+}
 }  // namespace
 
 TEST_CASE("test plan: shipped criteria files hold the default plan", "[test_plan]") {
@@ -84,23 +85,40 @@ TEST_CASE("test plan: failures name line, column and key", "[test_plan]") {
   };
   const std::string head = "[[test_plan]]\nid = \"a\"\n";
   const Row rows[] = {
-      {"unknown kind", head + "kind = \"aileron-kick\"\npurpose = \"small_roll\"\nmagnitude_deg = 1\nduration_s = 5\n",
+      {"unknown kind",
+       head +
+           "kind = \"aileron-kick\"\npurpose = \"small_roll\"\nmagnitude_deg = 1\nduration_s = 5\n",
        3, "test_plan[0].kind", "unknown maneuver kind"},
-      {"unknown purpose", head + "kind = \"aileron-step\"\npurpose = \"roll\"\nmagnitude_deg = 1\nduration_s = 5\n",
-       4, "test_plan[0].purpose", "unknown maneuver purpose"},
-      {"unknown key", head + "kind = \"aileron-step\"\npurpose = \"small_roll\"\nmagnitude = 1\nduration_s = 5\n",
+      {"unknown purpose",
+       head + "kind = \"aileron-step\"\npurpose = \"roll\"\nmagnitude_deg = 1\nduration_s = 5\n", 4,
+       "test_plan[0].purpose", "unknown maneuver purpose"},
+      {"unknown key",
+       head + "kind = \"aileron-step\"\npurpose = \"small_roll\"\nmagnitude = 1\nduration_s = 5\n",
        5, "test_plan[0].magnitude", "unknown key"},
-      {"wrong type", head + "kind = \"aileron-step\"\npurpose = \"small_roll\"\nmagnitude_deg = \"1\"\nduration_s = 5\n",
+      {"wrong type",
+       head + "kind = \"aileron-step\"\npurpose = \"small_roll\"\nmagnitude_deg = "
+              "\"1\"\nduration_s = 5\n",
        5, "test_plan[0].magnitude_deg", "expected a number"},
-      {"missing duration", head + "kind = \"aileron-step\"\npurpose = \"small_roll\"\nmagnitude_deg = 1\n",
-       1, "test_plan[0].duration_s", "missing required key"},
-      {"doublet without second hold", head + "kind = \"rudder-doublet\"\npurpose = \"dutch_roll\"\nmagnitude_deg = 5\nhold_s = 1\nduration_s = 5\n",
+      {"missing duration",
+       head + "kind = \"aileron-step\"\npurpose = \"small_roll\"\nmagnitude_deg = 1\n", 1,
+       "test_plan[0].duration_s", "missing required key"},
+      {"doublet without second hold",
+       head + "kind = \"rudder-doublet\"\npurpose = \"dutch_roll\"\nmagnitude_deg = 5\nhold_s = "
+              "1\nduration_s = 5\n",
        1, "test_plan[0].second_hold_s", "missing required key"},
-      {"pulse held forever", head + "kind = \"aileron-pulse\"\npurpose = \"roll_mode\"\nmagnitude_deg = 5\nhold_s = inf\nduration_s = 5\n",
+      {"pulse held forever",
+       head + "kind = \"aileron-pulse\"\npurpose = \"roll_mode\"\nmagnitude_deg = 5\nhold_s = "
+              "inf\nduration_s = 5\n",
        6, "test_plan[0].hold_s", "finite hold"},
-      {"release with magnitude", head + "kind = \"bank-release\"\npurpose = \"spiral\"\nmagnitude_deg = 5\ninitial_bank_deg = 20\nduration_s = 5\n",
+      {"release with magnitude",
+       head + "kind = \"bank-release\"\npurpose = \"spiral\"\nmagnitude_deg = 5\ninitial_bank_deg "
+              "= 20\nduration_s = 5\n",
        5, "test_plan[0].magnitude_deg", "no control magnitude"},
-      {"duplicate id", head + "kind = \"aileron-step\"\npurpose = \"small_roll\"\nmagnitude_deg = 1\nduration_s = 5\n" + head +
+      {"duplicate id",
+       head +
+           "kind = \"aileron-step\"\npurpose = \"small_roll\"\nmagnitude_deg = 1\nduration_s = "
+           "5\n" +
+           head +
            "kind = \"aileron-step\"\npurpose = \"small_roll\"\nmagnitude_deg = 1\nduration_s = 5\n",
        8, "test_plan[1].id", "duplicate maneuver id"},
   };

@@ -38,8 +38,8 @@ namespace fqcheck::criteria {
 // MIL-F-8785C 1.3 (criteria.md B.1). "II" in a file means both II-L and II-C.
 enum class AircraftClass { I, II_L, II_C, III, IV };
 inline constexpr AircraftClass kAllClasses[] = {AircraftClass::I, AircraftClass::II_L,
-                                               AircraftClass::II_C, AircraftClass::III,
-                                               AircraftClass::IV};
+                                                AircraftClass::II_C, AircraftClass::III,
+                                                AircraftClass::IV};
 std::string_view aircraft_class_name(AircraftClass c);  // "I", "II-L", "II-C", "III", "IV"
 bool parse_aircraft_class(std::string_view name, AircraftClass& out);
 
@@ -130,22 +130,22 @@ struct RollPerformanceRow {
 };
 
 struct ThresholdRule {
-  std::string metric;                   // numerator
-  std::string unit;                     // unit of the graded value (checked against registry)
+  std::string metric;  // numerator
+  std::string unit;    // unit of the graded value (checked against registry)
   Comparator comparator = Comparator::at_least;
-  std::optional<std::string> divide_by; // e.g. roll_performance_ratio (k)
-  bool absolute_value = false;          // grade |metric| (/ divisor)
-  bool by_direction = false;            // rows are selected by sideslip direction
+  std::optional<std::string> divide_by;  // e.g. roll_performance_ratio (k)
+  bool absolute_value = false;           // grade |metric| (/ divisor)
+  bool by_direction = false;             // rows are selected by sideslip direction
   std::vector<ScalarLimitRow> limits;
 };
 
-struct DampingRatioCap {            // 8785C Table VI footnote *
+struct DampingRatioCap {  // 8785C Table VI footnote *
   std::vector<AircraftClass> classes;
   double max_required_damping_ratio = 0.7;
   std::string source;
 };
 
-struct FrequencyIncrement {         // 8785C 3.3.1.1: omega_nd^2 |phi/beta|_d > 20 (rad/s)^2
+struct FrequencyIncrement {  // 8785C 3.3.1.1: omega_nd^2 |phi/beta|_d > 20 (rad/s)^2
   double threshold_rad2_s2 = 20.0;
   std::vector<ScalarLimitRow> coefficient_rad_s;  // per Level: 0.014 / 0.009 / 0.005
   std::string source;
@@ -185,9 +185,9 @@ std::string_view rule_kind_name(const Rule& r);  // "threshold", "dutch_roll", .
 // within max(T_d, 2 s)): the requirement is not applicable when metric > max_value.
 struct Applicability {
   std::string metric = "small_input_bank_change";
-  double max_value = 60.0;            // deg
+  double max_value = 60.0;  // deg
   double window_dutch_roll_periods = 1.7;
-  double window_minimum_s = 0.0;      // window = max(periods * T_d, minimum)
+  double window_minimum_s = 0.0;  // window = max(periods * T_d, minimum)
   std::string text;
 };
 
@@ -195,18 +195,18 @@ struct Requirement {
   std::string id;         // unique in the file, e.g. "8785C-3.3.1.1"
   std::string paragraph;  // "3.3.1.1"
   std::string title;
-  std::string text;       // requirement wording (abridged)
-  std::string source;     // where every number comes from
-  std::string decision;   // every choice made where the spec leaves one
+  std::string text;      // requirement wording (abridged)
+  std::string source;    // where every number comes from
+  std::string decision;  // every choice made where the spec leaves one
   std::vector<ManeuverPurpose> purposes;
   std::optional<Applicability> applicability;
   Rule rule;
 };
 
 struct Criteria {
-  std::string schema;       // "fqcheck-criteria/1"
-  std::string id;           // "mil-f-8785a-thesis"
-  std::string spec;         // "MIL-F-8785A"
+  std::string schema;  // "fqcheck-criteria/1"
+  std::string id;      // "mil-f-8785a-thesis"
+  std::string spec;    // "MIL-F-8785A"
   std::string title;
   std::string source;
   std::vector<int> levels;  // Levels defined, ascending ({1} for 8785A as applied)

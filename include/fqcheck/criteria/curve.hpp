@@ -18,17 +18,17 @@
 namespace fqcheck::criteria {
 
 struct Curve {
-  std::string name;             // e.g. "fig4_middle"
-  std::string title;            // e.g. "MIL-F-8785C Figure 4, middle boundary"
-  std::string x_unit = "deg";   // psi_beta axis
+  std::string name;            // e.g. "fig4_middle"
+  std::string title;           // e.g. "MIL-F-8785C Figure 4, middle boundary"
+  std::string x_unit = "deg";  // psi_beta axis
   std::string y_unit = "1";
-  std::vector<double> x;        // strictly increasing
+  std::vector<double> x;  // strictly increasing
   std::vector<double> y;
-  std::optional<double> period; // 360 for the psi_beta axis
-  double uncertainty_x = 0.0;   // half-width of the reading band, in x_unit
-  double uncertainty_y = 0.0;   // in y_unit
-  std::string source;           // where the breakpoints come from
-  std::string note;             // measured ranges, alternatives, choices
+  std::optional<double> period;  // 360 for the psi_beta axis
+  double uncertainty_x = 0.0;    // half-width of the reading band, in x_unit
+  double uncertainty_y = 0.0;    // in y_unit
+  std::string source;            // where the breakpoints come from
+  std::string note;              // measured ranges, alternatives, choices
 };
 
 // Wraps x into [x.front(), x.front() + period) for a periodic curve; returns x unchanged for
