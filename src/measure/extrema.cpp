@@ -68,6 +68,14 @@ std::vector<double> moving_average(const Signal& s, std::size_t lo, std::size_t 
 
 }  // namespace
 
+std::size_t flat_run_length(const Signal& s, std::size_t c) {
+  if (c >= s.size()) return 0;
+  std::size_t run = 1;
+  for (std::size_t k = c; k > 0 && s.values[k - 1] == s.values[c]; --k) ++run;
+  for (std::size_t k = c; k + 1 < s.size() && s.values[k + 1] == s.values[c]; ++k) ++run;
+  return run;
+}
+
 const char* extremum_kind_name(ExtremumKind k) {
   return k == ExtremumKind::peak ? "peak" : "valley";
 }
@@ -175,9 +183,7 @@ ExtremaResult find_extrema(const Signal& s, double reference, double from_s, dou
     e.time_s = s.time_s[c];
     e.value = s.values[c];
     // clipping: run of identical samples through c
-    std::size_t run = 1;
-    for (std::size_t k = c; k > 0 && s.values[k - 1] == s.values[c]; --k) ++run;
-    for (std::size_t k = c; k + 1 < s.size() && s.values[k + 1] == s.values[c]; ++k) ++run;
+    const std::size_t run = flat_run_length(s, c);
     e.clipped = o.clip_min_samples >= 2 && run >= o.clip_min_samples;
     if (c > 0 && c + 1 < s.size()) {
       std::size_t a = c - 1, b = c + 1;

@@ -119,7 +119,8 @@ Component component_peak(const Signal& s, double from, double omega, double sigm
   auto ex = find_extrema(r, 0.0, from, s.end_s(), eo);
   for (const auto& e : ex.extrema) {
     if (e.kind != kind) continue;
-    if (e.clipped) {
+    if (e.clipped || (eo.clip_min_samples >= 2 &&
+                      flat_run_length(s, e.sample_index) >= eo.clip_min_samples)) {
       c.reason = make_reason(reason::clipped, "the Dutch-roll peak is flat-topped");
       return c;
     }

@@ -36,23 +36,41 @@ Measurement impl(const Trace& trace, const RollModeOptions& o) {
     if (!std::isfinite(o.final_value_canonical_unit) || !(o.peak_search_s >= 0.0)) {
       return fail(reason::invalid_option, "final value must be finite, peak_search_s >= 0");
     }
-    auto p_rem = value_at(s, o.input_removal_s);
-    if (!p_rem) return fail(reason::window_outside_record, "input removal outside the record");
-    double t0 = o.input_removal_s, k = *p_rem - o.final_value_canonical_unit;
+    auto after = samples_in(s, o.input_removal_s, s.end_s());
+    if (!after || after->count() < 2 || o.input_removal_s < s.start_s()) {
+      return fail(reason::window_outside_record, "input removal outside the record");
+    }
+    double t0 = NAN, k = 0.0;
+    const std::size_t i0 = after->first;
     if (o.origin == DecayOrigin::peak_after_removal) {
-      if (auto r = samples_in(s, o.input_removal_s, o.input_removal_s + o.peak_search_s)) {
-        for (std::size_t i = r->first; i <= r->last; ++i) {
-          const double d = s.values[i] - o.final_value_canonical_unit;
-          if (std::abs(d) > std::abs(k)) k = d, t0 = s.time_s[i];
-        }
+      // samples at or after the removal only (the cusp itself is not interpolated)
+      auto r = samples_in(s, o.input_removal_s, o.input_removal_s + o.peak_search_s);
+      for (std::size_t i = r->first; i <= r->last; ++i) {
+        const double d = s.values[i] - o.final_value_canonical_unit;
+        if (std::isnan(t0) || std::abs(d) > std::abs(k)) k = d, t0 = s.time_s[i];
       }
-      prov.notes.push_back("T0 = the largest |p - p_f| within peak_search_s after removal");
+      prov.notes.push_back("T0 = the sample of largest |p - p_f| within peak_search_s after "
+                           "the removal");
     } else {
-      prov.notes.push_back("T0 = the input removal time");
+      // p at the removal from the decaying side: linear extrapolation back from the first
+      // two samples after it (interpolating across the cusp would underestimate K)
+      t0 = o.input_removal_s;
+      const double ta = s.time_s[i0], tb = s.time_s[i0 + 1];
+      const double va = s.values[i0], vb = s.values[i0 + 1];
+      k = va + (vb - va) * (t0 - ta) / (tb - ta) - o.final_value_canonical_unit;
+      prov.notes.push_back("T0 = the input removal time; K extrapolated from the two samples "
+                           "after it");
     }
     detail::point(prov, "T0", t0, k + o.final_value_canonical_unit, s.channel);
     detail::param(prov, "K_deg_s", k);
     if (!(std::abs(k) > 1e-9)) return fail(reason::no_response, "p does not depart from p_f");
+    {  // a flat run starting at T0 means a saturated (clipped) roll rate, not a decay
+      std::size_t i = i0;
+      while (i < s.size() && s.time_s[i] < t0) ++i;
+      std::size_t run = 1;
+      while (i + run < s.size() && s.values[i + run] == s.values[i]) ++run;
+      if (run >= 3) return fail(reason::clipped, "p is flat for 3 or more samples from T0");
+    }
     const double level = o.final_value_canonical_unit + kDecay * k;
     auto t1 = first_crossing(s, level, t0, s.end_s());
     prov.window_start_s = t0;

@@ -94,7 +94,7 @@ Measurement deflection(const Trace& trace, const std::string& ch, std::string_vi
                        double from, double to) {
   Provenance prov = detail::base("largest |deflection| over the window",
                                  "thesis Ch. IV, Tables IV-XIV (rudder deflection columns)", ch);
-  auto prep = prepare_signal(trace, ch, {Dimension::angle}, 1);
+  auto prep = prepare_signal(trace, ch, {Dimension::angle}, 2);
   if (!prep) return Measurement::indeterminate(std::string(id), "deg", prep.reason, prov);
   const Signal& s = *prep.signal;
   if (std::isnan(from) || std::isnan(to)) {

@@ -69,4 +69,7 @@ ExtremaResult find_extrema(const Signal& s, double reference, double from_s, dou
 
 const char* extremum_kind_name(ExtremumKind k);  // "peak" / "valley"
 
+// Number of consecutive samples with exactly the value of sample `index` (through it).
+std::size_t flat_run_length(const Signal& s, std::size_t index);
+
 }  // namespace fqcheck::measure

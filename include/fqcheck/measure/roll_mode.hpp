@@ -8,9 +8,10 @@
 //     T1 = first time after T0 with p - p_f = e^-1 K (36.79 %; the OCR's "36.2" is a misprint)
 //     tau_R = T1 - T0                                              (3-3)
 // T0 (open point 13): `peak_after_removal` (default) takes the sample of largest |p - p_f|
-// in [removal, removal + peak_search_s] (the roll rate may still rise briefly after the
-// removal through actuator or Dutch-roll dynamics); `at_removal` takes the removal time
-// itself with p interpolated there. For a first-order decay both give tau_R exactly.
+// at or after the removal within peak_search_s (the roll rate may still rise briefly after
+// the removal through actuator or Dutch-roll dynamics); `at_removal` takes the removal time
+// itself with K extrapolated linearly from the two samples after it (not interpolated across
+// the cusp). For a first-order decay both give tau_R exactly.
 // Rise form (for steps): p0 = p(input start), p_ss = the steady roll rate (given, or the
 // mean over the last steady_window_s of the record, which must vary by less than
 // steady_tolerance_fraction of |p_ss - p0|), T1 = first time p - p0 reaches

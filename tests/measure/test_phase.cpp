@@ -1,0 +1,101 @@
+#include "fqcheck/measure/phase.hpp"
+
+#include <catch2/catch.hpp>
+#include <cmath>
+
+#include "support.hpp"
+
+using namespace fqcheck;
+using namespace fqcheck::measure;
+using test::kPi;
+
+namespace {
+double angdiff(double a, double b) {
+  double d = std::fmod(a - b, 360.0);
+  if (d > 180) d -= 360;
+  if (d < -180) d += 360;
+  return d;
+}
+}  // namespace
+
+TEST_CASE("wrap helpers", "[phase]") {
+  CHECK(wrap_phase_nonpositive_deg(0.0) == 0.0);
+  CHECK(wrap_phase_nonpositive_deg(-360.0) == 0.0);
+  CHECK(wrap_phase_nonpositive_deg(-400.0) == Approx(-40.0));
+  CHECK(wrap_phase_nonpositive_deg(10.0) == Approx(-350.0));
+  CHECK(wrap_phase_0_360_deg(-10.0) == Approx(350.0));
+  CHECK(wrap_phase_0_360_deg(360.0) == 0.0);
+}
+
+TEST_CASE("delay-free sinusoids on ramps: psi_beta and angle p/beta within 1 deg", "[phase]") {
+  // beta = 0.4 cos(w t + psi_b) + ramp, p = cos(w t + psi_p) + ramp; the phases are the ones
+  // the signals are made with (cosine convention, time from the input at t = 0).
+  const std::vector<double> psis = {-20, -95, -138, -219.3, -266.4, -303, -350};
+  for (double td : {3.5, 7.0588}) {
+    const double w = 2 * kPi / td;
+    for (double psib : psis) {
+      for (double lead : {4.0, 92.0, 122.0, 180.0, 307.0}) {
+        const double psip = psib + lead;
+        auto beta = [&](double t) { return 0.4 * std::cos(w * t + psib * kPi / 180) + 0.03 * t + 0.1; };
+        auto p = [&](double t) { return std::cos(w * t + psip * kPi / 180) + 0.8 - 0.02 * t; };
+        auto tr = test::make_trace(0, 6 * td, 20, {{"beta", "deg", beta}, {"p", "deg/s", p}});
+        for (bool given_period : {true, false}) {
+          PhaseOptions o;
+          o.roll_mode_time_constant_s = 1.0;
+          if (given_period) o.dutch_roll_period_s = td;
+          auto m = measure_sideslip_phase(tr, o);
+          auto a = measure_roll_rate_sideslip_phase(tr, o);
+          INFO("T " << td << " psi_b " << psib << " lead " << lead << " given " << given_period
+                    << " " << m.reason << " " << a.reason);
+          REQUIRE(m.ok());
+          REQUIRE(a.ok());
+          CHECK(m.value <= 0.0);
+          CHECK(m.value > -360.0);
+          CHECK(std::abs(angdiff(m.value, psib)) < 1.0);
+          CHECK(a.value >= 0.0);
+          CHECK(a.value < 360.0);
+          CHECK(std::abs(angdiff(a.value, lead)) < 1.0);
+        }
+      }
+    }
+  }
+}
+
+TEST_CASE("MIL-F-8785C worked example: t = 2.95 s, T_d = 3.5 s gives -303 deg", "[phase]") {
+  auto beta = [](double t) { return std::cos(2 * kPi * (t - 2.95) / 3.5); };
+  auto tr = test::make_trace(0, 15, 50, {{"beta", "deg", beta}});
+  PhaseOptions o;
+  o.dutch_roll_period_s = 3.5;
+  o.roll_mode_time_constant_s = 0.5;
+  auto m = measure_sideslip_phase(tr, o);
+  REQUIRE(m.ok());
+  CHECK(m.value == Approx(-303.43).margin(0.5));
+}
+
+TEST_CASE("left command uses minima", "[phase]") {
+  const double w = 1.0;
+  auto beta = [&](double t) { return -0.4 * std::cos(w * t - 1.0); };
+  auto tr = test::make_trace(0, 40, 20, {{"beta", "deg", beta}});
+  PhaseOptions o;
+  o.dutch_roll_period_s = 2 * kPi;
+  o.roll_mode_time_constant_s = 1.0;
+  o.direction = RollDirection::left;
+  auto m = measure_sideslip_phase(tr, o);
+  REQUIRE(m.ok());
+  CHECK(std::abs(angdiff(m.value, -57.2958)) < 1.0);
+}
+
+TEST_CASE("phase failure paths", "[phase]") {
+  auto tr = test::make_trace(0, 20, 20, {{"beta", "deg", [](double t) { return 0.1 * t; }}});
+  PhaseOptions o;
+  o.roll_mode_time_constant_s = 1.0;
+  o.dutch_roll_period_s = 5.0;
+  CHECK(reason_code(measure_sideslip_phase(tr, o).reason) == reason::no_oscillation);
+  o.dutch_roll_period_s.reset();
+  CHECK(reason_code(measure_sideslip_phase(tr, o).reason) == reason::too_few_extrema);
+  o.roll_mode_time_constant_s.reset();
+  CHECK(reason_code(measure_sideslip_phase(tr, o).reason) == reason::missing_parameter);
+  CHECK(reason_code(measure_roll_rate_sideslip_phase(tr, o).reason) == reason::missing_channel);
+  o.roll_mode_time_constant_s = 30.0;
+  CHECK(reason_code(measure_sideslip_phase(tr, o).reason) == reason::window_outside_record);
+}
