@@ -46,13 +46,6 @@ bool matches_except_speed(const Selector& s, const Conditions& c) {
 }
 }  // namespace
 
-std::string_view aircraft_class_name(AircraftClass c) {
-  for (const auto& [k, n] : kClassNames) {
-    if (k == c) return n;
-  }
-  return "?";
-}
-
 bool parse_aircraft_class(std::string_view name, AircraftClass& out) {
   for (const auto& [k, n] : kClassNames) {
     if (n == name) {
@@ -63,28 +56,11 @@ bool parse_aircraft_class(std::string_view name, AircraftClass& out) {
   return false;
 }
 
-std::string_view category_name(Category c) {
-  switch (c) {
-    case Category::A:
-      return "A";
-    case Category::B:
-      return "B";
-    case Category::C:
-      return "C";
-  }
-  return "?";
-}
-
+// Exact names only: a criteria file's "II" (both II-L and II-C) is expanded by the loader.
 bool parse_category(std::string_view name, Category& out) {
-  if (name == "A")
-    out = Category::A;
-  else if (name == "B")
-    out = Category::B;
-  else if (name == "C")
-    out = Category::C;
-  else
-    return false;
-  return true;
+  const auto c = fqcheck::parse_category(name);
+  if (c) out = *c;
+  return c.has_value();
 }
 
 std::string_view speed_range_name(SpeedRange s) {

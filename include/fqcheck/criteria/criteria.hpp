@@ -30,23 +30,24 @@
 #include <variant>
 #include <vector>
 
+#include "fqcheck/core/classification.hpp"
 #include "fqcheck/core/maneuver.hpp"
 #include "fqcheck/criteria/curve.hpp"
 
 namespace fqcheck::criteria {
 
 // MIL-F-8785C 1.3 (criteria.md B.1). "II" in a file means both II-L and II-C.
-enum class AircraftClass { I, II_L, II_C, III, IV };
+using AircraftClass = fqcheck::AircraftClass;  // core/classification.hpp
 inline constexpr AircraftClass kAllClasses[] = {AircraftClass::I, AircraftClass::II_L,
                                                 AircraftClass::II_C, AircraftClass::III,
                                                 AircraftClass::IV};
-std::string_view aircraft_class_name(AircraftClass c);  // "I", "II-L", "II-C", "III", "IV"
+using fqcheck::aircraft_class_name;  // "I", "II-L", "II-C", "III", "IV"
 bool parse_aircraft_class(std::string_view name, AircraftClass& out);
 
 // Flight Phase Categories (8785C 1.4).
-enum class Category { A, B, C };
+using Category = fqcheck::FlightPhaseCategory;  // core/classification.hpp
 inline constexpr Category kAllCategories[] = {Category::A, Category::B, Category::C};
-std::string_view category_name(Category c);  // "A", "B", "C"
+using fqcheck::category_name;  // "A", "B", "C"
 bool parse_category(std::string_view name, Category& out);
 
 // Speed ranges of the roll-performance tables: Class IV VL/L/M/H (3.3.4.1), Class III

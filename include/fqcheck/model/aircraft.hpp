@@ -5,21 +5,10 @@
 #include <string>
 #include <string_view>
 
+#include "fqcheck/core/classification.hpp"
 #include "fqcheck/model/derivatives.hpp"
 
 namespace fqcheck {
-
-// MIL-F-8785C 1.3: I small/light; II medium (land- or carrier-based); III large/heavy;
-// IV high manoeuvrability.
-enum class AircraftClass { I, II_L, II_C, III, IV };
-// MIL-F-8785C 1.4: A non-terminal precision; B non-terminal gradual (cruise); C terminal
-// (power approach).
-enum class FlightPhaseCategory { A, B, C };
-
-std::string_view aircraft_class_name(AircraftClass c);        // "I", "II-L", "II-C", "III", "IV"
-std::optional<AircraftClass> parse_aircraft_class(std::string_view s);  // also "II" = "II-L"
-std::string_view category_name(FlightPhaseCategory c);         // "A", "B", "C"
-std::optional<FlightPhaseCategory> parse_category(std::string_view s);
 
 // Axes of the dimensional derivatives and of the rate states p, r.
 //   stability: x along the trimmed relative wind (the thesis's Appendix D program). Equations
