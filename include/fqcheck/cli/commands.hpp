@@ -1,0 +1,53 @@
+#pragma once
+// The subcommands of the fqcheck program. Each returns the process exit status:
+// 0 success; 1 a gated requirement failed or was indeterminate (check, analyze);
+// 2 usage or input error (reported on stderr by the caller, which catches InputError).
+#include <optional>
+#include <string>
+#include <vector>
+
+namespace fqcheck::cli {
+
+struct ModalArgs {
+  std::string case_file;
+  std::vector<std::string> conditions, configurations;  // empty = all
+  std::vector<std::string> parameters;                  // NAME=VALUE overrides
+  bool json = false;
+};
+int run_modal(const ModalArgs& a);
+
+struct SimulateArgs {
+  std::string case_file, condition, configuration, maneuver;
+  std::vector<std::string> parameters;
+  std::optional<std::string> csv;  // file; stdout when absent
+  double sample_rate_hz = 100.0;
+  std::optional<double> duration_s;
+  std::string integrator = "odeint";
+};
+int run_simulate(const SimulateArgs& a);
+
+struct CheckArgs {
+  std::vector<std::string> case_files;
+  std::string criteria_file;
+  std::optional<std::string> out_dir, json_file, junit_file;
+  std::vector<std::string> gate;  // configuration ids; empty = all
+  std::optional<int> level;
+  std::vector<std::string> parameters;
+  bool quiet = false;
+};
+int run_check(const CheckArgs& a);
+
+struct AnalyzeArgs {
+  std::string trace_file;
+  std::optional<std::string> describe_file, maneuver, criteria_file, aircraft_class, category;
+  std::vector<std::string> maps;
+  std::optional<std::string> out_dir, json_file, junit_file;
+  std::optional<int> level;
+  bool quiet = false;
+};
+int run_analyze(const AnalyzeArgs& a);
+
+// "K_A=125" -> {"K_A", 125}; throws InputError.
+std::pair<std::string, double> parse_parameter_override(const std::string& text);
+
+}  // namespace fqcheck::cli

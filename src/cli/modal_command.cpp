@@ -1,0 +1,60 @@
+#include <fmt/format.h>
+
+#include <charconv>
+#include <iostream>
+
+#include "fqcheck/cli/commands.hpp"
+#include "fqcheck/io/case_file.hpp"
+#include "fqcheck/report/modal_report.hpp"
+
+namespace fqcheck::cli {
+
+std::pair<std::string, double> parse_parameter_override(const std::string& text) {
+  const auto eq = text.find('=');
+  if (eq == std::string::npos || eq == 0) {
+    throw InputError({"", 0, 0, "--set"}, fmt::format("'{}': expected NAME=VALUE", text));
+  }
+  const std::string name = text.substr(0, eq);
+  const std::string value = text.substr(eq + 1);
+  double v = 0.0;
+  auto [p, ec] = std::from_chars(value.data(), value.data() + value.size(), v);
+  if (ec != std::errc() || p != value.data() + value.size() || !std::isfinite(v)) {
+    throw InputError({"", 0, 0, "--set"},
+                     fmt::format("'{}': '{}' is not a finite number", text, value));
+  }
+  return {name, v};
+}
+
+namespace {
+ParameterSet overrides_from(const std::vector<std::string>& items) {
+  ParameterSet p;
+  for (const auto& s : items) p.insert(parse_parameter_override(s));
+  return p;
+}
+}  // namespace
+
+int run_modal(const ModalArgs& a) {
+  const auto c = load_case(a.case_file);
+  const auto overrides = overrides_from(a.parameters);
+  std::vector<std::string> conds = a.conditions, cfgs = a.configurations;
+  if (conds.empty()) {
+    for (const auto& x : c.conditions) conds.push_back(x.condition.id);
+  }
+  if (cfgs.empty()) {
+    for (const auto& x : c.configurations) cfgs.push_back(x.id);
+  }
+  std::vector<ConfigurationModal> results;
+  for (const auto& cond : conds) {
+    for (const auto& cfg : cfgs) results.push_back(analyze_configuration(c, cond, cfg, overrides));
+  }
+  if (a.json) {
+    std::cout << modal_to_json(c, results).dump(2) << "\n";
+  } else {
+    std::cout << fmt::format("{} (Class {}), {}\n\n", c.aircraft_name,
+                             aircraft_class_name(c.aircraft_class), c.path)
+              << format_modal_table(results);
+  }
+  return 0;
+}
+
+}  // namespace fqcheck::cli

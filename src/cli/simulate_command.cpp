@@ -1,0 +1,56 @@
+#include <fmt/format.h>
+
+#include <iostream>
+#include <sstream>
+
+#include "fqcheck/cli/commands.hpp"
+#include "fqcheck/io/atomic_file.hpp"
+#include "fqcheck/io/case_file.hpp"
+#include "fqcheck/io/csv.hpp"
+#include "fqcheck/sim/simulate.hpp"
+
+namespace fqcheck::cli {
+
+int run_simulate(const SimulateArgs& a) {
+  const auto c = load_case(a.case_file);
+  ParameterSet overrides;
+  for (const auto& s : a.parameters) overrides.insert(parse_parameter_override(s));
+  const auto sys = build_system(c, a.condition, a.configuration, overrides);
+  // A test-plan id (the default plan or the case's own) or the short KIND:MAGNITUDE form.
+  std::optional<ManeuverSpec> m;
+  for (const auto& x : c.test_plan ? *c.test_plan : default_test_plan()) {
+    if (x.id == a.maneuver) m = x;
+  }
+  if (!m) m = parse_maneuver_spec(a.maneuver);
+  if (a.duration_s) m->duration_s = *a.duration_s;
+  SimulationOptions o;
+  o.sample_rate_hz = a.sample_rate_hz;
+  if (a.integrator == "exact") {
+    o.integrator = Integrator::exact_piecewise_linear;
+  } else if (a.integrator != "odeint") {
+    throw InputError({"", 0, 0, "--integrator"},
+                     fmt::format("unknown integrator '{}' (odeint or exact)", a.integrator));
+  }
+  const auto r = simulate(sys, *m, o);
+  const auto trace = r.trace.with_metadata("case", c.path)
+                         .with_metadata("condition", a.condition)
+                         .with_metadata("configuration", a.configuration);
+  std::ostringstream out;
+  io::write_trace_csv(trace, out);
+  if (a.csv) {
+    write_file_atomically(*a.csv, out.str());
+  } else {
+    std::cout << out.str();
+  }
+  for (const auto& iv : r.clipped) {
+    std::cerr << fmt::format("note: {} clipped at its {} limit from {:.4f} s to {:.4f} s\n",
+                             iv.saturation, iv.side > 0 ? "upper" : "lower", iv.start_s, iv.end_s);
+  }
+  if (std::isfinite(r.input_removed_s)) {
+    std::cerr << fmt::format("note: input removed at {:.4f} s (bank change {} deg)\n",
+                             r.input_removed_s, m->stop_bank_change_deg);
+  }
+  return 0;
+}
+
+}  // namespace fqcheck::cli
