@@ -24,8 +24,11 @@ int main() {
   const double rate = 100.0, duration = 600.0;
   const auto n = static_cast<std::size_t>(duration * rate) + 1;
   std::vector<double> t(n);
-  std::vector<Channel> cs = {{"beta", "deg", {}}, {"p", "deg/s", {}}, {"phi", "deg", {}},
-                             {"delta_r", "deg", {}}, {"delta_r_sas", "deg", {}}};
+  std::vector<Channel> cs = {{"beta", "deg", {}},
+                             {"p", "deg/s", {}},
+                             {"phi", "deg", {}},
+                             {"delta_r", "deg", {}},
+                             {"delta_r_sas", "deg", {}}};
   const double zeta = 0.01, wn = 0.9, wd = wn * std::sqrt(1 - zeta * zeta);
   for (std::size_t i = 0; i < n; ++i) {
     const double x = static_cast<double>(i) / rate;
@@ -50,43 +53,52 @@ int main() {
          o.input_removal_s = 2.0;
          return measure_roll_mode_time_constant(tr, o).ok();
        }},
-      {"spiral", [&] {
+      {"spiral",
+       [&] {
          SpiralOptions o;
          o.channel = "phi";
          return measure_spiral(tr, o).time_to_double.ok();
        }},
-      {"roll_rate_first_minimum_ratio", [&] { return measure_roll_rate_first_minimum_ratio(tr, {}).ok(); }},
+      {"roll_rate_first_minimum_ratio",
+       [&] { return measure_roll_rate_first_minimum_ratio(tr, {}).ok(); }},
       {"sideslip_at_bank_change", [&] { return measure_sideslip_at_bank_change(tr, {}).ok(); }},
-      {"bank_angle_at_time", [&] {
+      {"bank_angle_at_time",
+       [&] {
          BankAngleAtTimeOptions o;
          o.time_after_input_s = 2;
          o.required_bank_change_deg = 30;
          return measure_bank_angle_at_time(tr, o).bank_angle_at_time.ok();
        }},
-      {"roll_rate_oscillation_ratio", [&] { return measure_roll_rate_oscillation_ratio(tr, {}).ok(); }},
+      {"roll_rate_oscillation_ratio",
+       [&] { return measure_roll_rate_oscillation_ratio(tr, {}).ok(); }},
       {"bank_oscillation_ratio", [&] { return measure_bank_oscillation_ratio(tr, {}).ok(); }},
-      {"sideslip_phase", [&] {
+      {"sideslip_phase",
+       [&] {
          PhaseOptions o;
          o.roll_mode_time_constant_s = 1.5;
          return measure_sideslip_phase(tr, o).ok();
        }},
-      {"roll_rate_sideslip_phase", [&] {
+      {"roll_rate_sideslip_phase",
+       [&] {
          PhaseOptions o;
          o.roll_mode_time_constant_s = 1.5;
          return measure_roll_rate_sideslip_phase(tr, o).ok();
        }},
-      {"sideslip_max_change", [&] {
+      {"sideslip_max_change",
+       [&] {
          SideslipMaxChangeOptions o;
          o.dutch_roll_period_s = 7.0;
          return measure_sideslip_max_change(tr, o).ok();
        }},
-      {"small_input_bank_change", [&] {
+      {"small_input_bank_change",
+       [&] {
          SmallInputBankChangeOptions o;
          o.dutch_roll_period_s = 7.0;
          return measure_small_input_bank_change(tr, o).within_1_7_dutch_roll_periods.ok();
        }},
       {"time_to_steady_state", [&] { return measure_time_to_steady_state(tr, {}).ok(); }},
-      {"max_control_deflection", [&] { return measure_max_control_deflection(tr, {}).rudder.ok(); }},
+      {"max_control_deflection",
+       [&] { return measure_max_control_deflection(tr, {}).rudder.ok(); }},
   };
   std::printf("trace: %zu samples (%.0f s at %.0f Hz), %zu channels\n", n, duration, rate,
               cs.size());

@@ -39,7 +39,9 @@ inline void point(Provenance& p, std::string role, double t, double v, const std
   p.points.push_back(TracePoint{std::move(role), t, v, ch});
 }
 
-inline bool finite(double x) { return std::isfinite(x); }
+inline bool finite(double x) {
+  return std::isfinite(x);
+}
 
 // u = scale * (x - offset), same time base.
 inline Signal transformed(const Signal& s, double offset, double scale) {

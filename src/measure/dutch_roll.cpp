@@ -27,9 +27,9 @@ DutchRollResult all_fail_reason(const std::string& why, const Provenance& p) {
   auto f = [&](std::string_view id, const char* unit) {
     return Measurement::indeterminate(std::string(id), unit, why, p);
   };
-  return {f(metric::dutch_roll_damping_ratio, "1"), f(metric::dutch_roll_natural_frequency, "rad/s"),
-          f(metric::dutch_roll_damping_frequency_product, "rad/s"),
-          f(metric::dutch_roll_period, "s")};
+  return {
+      f(metric::dutch_roll_damping_ratio, "1"), f(metric::dutch_roll_natural_frequency, "rad/s"),
+      f(metric::dutch_roll_damping_frequency_product, "rad/s"), f(metric::dutch_roll_period, "s")};
 }
 DutchRollResult all_fail(std::string_view code, std::string_view detail, const Provenance& p) {
   return all_fail_reason(make_reason(code, detail), p);
@@ -77,9 +77,8 @@ DutchRollResult measure_impl(const Trace& trace, const DutchRollOptions& o) {
   const double threshold = o.min_peak_fraction * emax;
   detail::param(prov, fmt::format("smallest_peak_threshold_{}", s.unit), threshold);
   std::size_t first = 0;
-  while (first < ex.extrema.size() &&
-         !(std::abs(ex.extrema[first].deviation) >= threshold &&
-           ex.extrema[first].deviation != 0.0)) {
+  while (first < ex.extrema.size() && !(std::abs(ex.extrema[first].deviation) >= threshold &&
+                                        ex.extrema[first].deviation != 0.0)) {
     ++first;
   }
   std::size_t last = first;  // inclusive end of the run
@@ -103,8 +102,8 @@ DutchRollResult measure_impl(const Trace& trace, const DutchRollOptions& o) {
   }
   for (std::size_t k = 0; k < ex.extrema.size(); ++k) {
     const auto& e = ex.extrema[k];
-    detail::point(prov, fmt::format("{} {}", extremum_kind_name(e.kind), k + 1), e.time_s,
-                  e.value, s.channel);
+    detail::point(prov, fmt::format("{} {}", extremum_kind_name(e.kind), k + 1), e.time_s, e.value,
+                  s.channel);
   }
   if (first >= ex.extrema.size() || last == first) {
     return all_fail(reason::too_few_extrema,
@@ -120,10 +119,10 @@ DutchRollResult measure_impl(const Trace& trace, const DutchRollOptions& o) {
                       prov);
     }
     if (!ex.extrema[k].confirmed) {
-      prov.notes.push_back(fmt::format(
-          "extremum No. {} (t = {:.4g} s) is the last one: no reversal of the ripple "
-          "threshold follows it",
-          k + 1, ex.extrema[k].time_s));
+      prov.notes.push_back(
+          fmt::format("extremum No. {} (t = {:.4g} s) is the last one: no reversal of the ripple "
+                      "threshold follows it",
+                      k + 1, ex.extrema[k].time_s));
     }
   }
   if (first > 0) {
@@ -134,11 +133,11 @@ DutchRollResult measure_impl(const Trace& trace, const DutchRollOptions& o) {
 
   ProvenanceTable table;
   table.name = "peak pairs";
-  table.columns = {"pair",        "extremum_1",
-                   "t1_s",        fmt::format("dx1_{}", s.unit),
-                   "t2_s",        fmt::format("dx2_{}", s.unit),
-                   "tpr",         "zeta",
-                   "period_s",    "half_period_estimate",
+  table.columns = {"pair",          "extremum_1",
+                   "t1_s",          fmt::format("dx1_{}", s.unit),
+                   "t2_s",          fmt::format("dx2_{}", s.unit),
+                   "tpr",           "zeta",
+                   "period_s",      "half_period_estimate",
                    "omega_n_rad_s", "zeta_omega_n_rad_s"};
   std::size_t i_zeta = 0, i_omega = 0, i_prod = 0;
   double min_zeta = INFINITY, min_omega = INFINITY, min_prod = INFINITY;
@@ -173,20 +172,20 @@ DutchRollResult measure_impl(const Trace& trace, const DutchRollOptions& o) {
         "extremum is usable");
   }
   if (min_zeta < 0.0) prov.notes.push_back("growing oscillation (TPR > 1): negative damping");
-  prov.notes.push_back(fmt::format(
-      "least favourable values from pair {} (zeta), pair {} (omega_n, period), pair {} "
-      "(zeta omega_n) of {}",
-      i_zeta + 1, i_omega + 1, i_prod + 1, npairs));
+  prov.notes.push_back(
+      fmt::format("least favourable values from pair {} (zeta), pair {} (omega_n, period), pair {} "
+                  "(zeta omega_n) of {}",
+                  i_zeta + 1, i_omega + 1, i_prod + 1, npairs));
 
   DutchRollResult r;
-  r.damping_ratio = Measurement::measured(std::string(metric::dutch_roll_damping_ratio), min_zeta,
-                                          "1", prov);
+  r.damping_ratio =
+      Measurement::measured(std::string(metric::dutch_roll_damping_ratio), min_zeta, "1", prov);
   r.natural_frequency = Measurement::measured(std::string(metric::dutch_roll_natural_frequency),
                                               min_omega, "rad/s", prov);
   r.damping_frequency_product = Measurement::measured(
       std::string(metric::dutch_roll_damping_frequency_product), min_prod, "rad/s", prov);
-  r.period = Measurement::measured(std::string(metric::dutch_roll_period),
-                                   table.rows[i_omega][8], "s", prov);
+  r.period = Measurement::measured(std::string(metric::dutch_roll_period), table.rows[i_omega][8],
+                                   "s", prov);
   return r;
 }
 

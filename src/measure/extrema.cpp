@@ -8,8 +8,8 @@ namespace fqcheck::measure {
 namespace {
 
 // Least-squares parabola v = a + b x + c x^2 (x = t - tc); returns false if singular.
-bool fit_parabola(const Signal& s, std::size_t lo, std::size_t hi, double tc, double& a,
-                  double& b, double& c) {
+bool fit_parabola(const Signal& s, std::size_t lo, std::size_t hi, double tc, double& a, double& b,
+                  double& c) {
   std::array<double, 5> sx{};  // sums of x^k
   std::array<double, 3> sy{};  // sums of y x^k
   double scale = 0.0;
@@ -98,8 +98,8 @@ ExtremaResult find_extrema(const Signal& s, double reference, double from_s, dou
   double E = 0.0;
   for (double v : y) E = std::max(E, std::abs(v - reference));
   res.largest_excursion = E;
-  const double ripple = std::clamp(std::isfinite(o.ripple_fraction) ? o.ripple_fraction : 0.0,
-                                   0.0, 1.0);
+  const double ripple =
+      std::clamp(std::isfinite(o.ripple_fraction) ? o.ripple_fraction : 0.0, 0.0, 1.0);
   // A floor keeps exactly constant or round-off-level signals from producing extrema.
   const double floor_h = 1e-12 * std::max(1.0, std::abs(reference));
   const double h = std::max(ripple * E, floor_h);

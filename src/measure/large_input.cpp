@@ -43,8 +43,7 @@ Measurement first_minimum_impl(const Trace& trace, const FirstMinimumOptions& o)
     ++i1;
   }
   const bool removal_given = o.input_removal_s.has_value() && std::isfinite(*o.input_removal_s);
-  if (i1 == ex.extrema.size() ||
-      (removal_given && ex.extrema[i1].time_s > *o.input_removal_s)) {
+  if (i1 == ex.extrema.size() || (removal_given && ex.extrema[i1].time_s > *o.input_removal_s)) {
     return fail(reason::not_reached, "no first roll-rate peak (before the input removal)");
   }
   const auto& e1 = ex.extrema[i1];
@@ -150,7 +149,8 @@ BankAngleAtTimeResult bank_impl(const Trace& trace, const BankAngleAtTimeOptions
   detail::param(prov, "time_after_input_s", o.time_after_input_s);
   prov.window_start_s = o.input_start_s;
   prov.window_end_s = t;
-  if (!f0 || !ft) return fail2(make_reason(reason::window_outside_record, "time outside the record"));
+  if (!f0 || !ft)
+    return fail2(make_reason(reason::window_outside_record, "time outside the record"));
   const double change = direction_sign(o.direction) * (*ft - *f0);
   detail::point(prov, "input start", o.input_start_s, *f0, s.channel);
   detail::point(prov, "phi_t", t, *ft, s.channel);
@@ -159,9 +159,9 @@ BankAngleAtTimeResult bank_impl(const Trace& trace, const BankAngleAtTimeOptions
   r.bank_angle_at_time =
       Measurement::measured(std::string(metric::bank_angle_at_time), change, "deg", prov);
   if (!std::isfinite(o.required_bank_change_deg) || !(o.required_bank_change_deg > 0)) {
-    r.roll_performance_ratio = detail::fail(metric::roll_performance_ratio, "1",
-                                            reason::missing_parameter,
-                                            "required_bank_change_deg must be given, > 0", prov);
+    r.roll_performance_ratio =
+        detail::fail(metric::roll_performance_ratio, "1", reason::missing_parameter,
+                     "required_bank_change_deg must be given, > 0", prov);
   } else {
     Provenance pk = prov;
     detail::param(pk, "required_bank_change_deg", o.required_bank_change_deg);

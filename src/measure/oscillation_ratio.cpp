@@ -26,8 +26,8 @@ Measurement ratio_impl(const Trace& trace, const OscillationRatioOptions& o, boo
       bank ? "MIL-F-8785C 3.3.2.3, 6.2.6 (phi_osc/phi_av), Figure 5"
            : "thesis Ch. III eq 3-4, Fig 19; MIL-F-8785C 3.3.2.2.1, 6.2.6 (p_osc/p_av), Figure 4",
       channel);
-  auto prep = prepare_signal(trace, channel, {bank ? Dimension::angle : Dimension::angular_rate},
-                             3);
+  auto prep =
+      prepare_signal(trace, channel, {bank ? Dimension::angle : Dimension::angular_rate}, 3);
   if (!prep) return Measurement::indeterminate(std::string(id), "1", prep.reason, prov);
   const Signal& s = *prep.signal;
   auto fail = [&](std::string_view c, std::string_view w) {

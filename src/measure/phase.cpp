@@ -59,8 +59,7 @@ struct Line {
 };
 
 // Least-squares line over [from, to], jointly with a damped sinusoid when omega > 0.
-std::optional<Line> ramp_line(const Signal& s, double from, double to, double omega,
-                              double sigma) {
+std::optional<Line> ramp_line(const Signal& s, double from, double to, double omega, double sigma) {
   auto r = samples_in(s, from, to);
   if (!r || r->count() < 6) return std::nullopt;
   const double scale = std::max(to - from, 1e-9);
@@ -119,8 +118,8 @@ Component component_peak(const Signal& s, double from, double omega, double sigm
   auto ex = find_extrema(r, 0.0, from, s.end_s(), eo);
   for (const auto& e : ex.extrema) {
     if (e.kind != kind) continue;
-    if (e.clipped || (eo.clip_min_samples >= 2 &&
-                      flat_run_length(s, e.sample_index) >= eo.clip_min_samples)) {
+    if (e.clipped ||
+        (eo.clip_min_samples >= 2 && flat_run_length(s, e.sample_index) >= eo.clip_min_samples)) {
       c.reason = make_reason(reason::clipped, "the Dutch-roll peak is flat-topped");
       return c;
     }
@@ -129,9 +128,9 @@ Component component_peak(const Signal& s, double from, double omega, double sigm
     c.value = e.value;
     return c;
   }
-  c.reason = make_reason(reason::no_oscillation,
-                         fmt::format("no Dutch-roll {} of {} after {:.4g} s",
-                                     extremum_kind_name(kind), s.channel, from));
+  c.reason =
+      make_reason(reason::no_oscillation, fmt::format("no Dutch-roll {} of {} after {:.4g} s",
+                                                      extremum_kind_name(kind), s.channel, from));
   return c;
 }
 
@@ -215,12 +214,13 @@ Setup setup(const Trace& trace, const PhaseOptions& o, bool need_p, const char* 
   // first pass: plain line, extrema of the residual -> period (if needed) and decay
   auto line0 = ramp_line(*st.beta, st.t_search, st.beta->end_s(), 0.0, 0.0);
   if (!line0) {
-    return st.reason = make_reason(reason::too_few_samples, "fewer than 6 samples after the "
-                                                            "search start"),
+    return st.reason = make_reason(reason::too_few_samples,
+                                   "fewer than 6 samples after the "
+                                   "search start"),
            st;
   }
-  auto ex0 = find_extrema(minus_line(*st.beta, *line0), 0.0, st.t_search, st.beta->end_s(),
-                          o.extrema);
+  auto ex0 =
+      find_extrema(minus_line(*st.beta, *line0), 0.0, st.t_search, st.beta->end_s(), o.extrema);
   const auto& x = ex0.extrema;
   if (o.dutch_roll_period_s) {
     st.period = *o.dutch_roll_period_s;
@@ -237,8 +237,9 @@ Setup setup(const Trace& trace, const PhaseOptions& o, bool need_p, const char* 
                                      "T_d not given and fewer than two Dutch-roll extrema"),
              st;
     }
-    prov.notes.push_back("T_d measured: mean spacing of same-sign extrema of the ramp-removed "
-                         "sideslip");
+    prov.notes.push_back(
+        "T_d measured: mean spacing of same-sign extrema of the ramp-removed "
+        "sideslip");
   }
   st.omega = 2 * pi / st.period;
   if (x.size() >= 2) {
@@ -265,22 +266,24 @@ Measurement psi_impl(const Trace& trace, const PhaseOptions& o) {
                   "local maximum (right command; minimum for left) of the Dutch-roll component "
                   "(sideslip minus a ramp line) at least k tau_R after the input, from the input",
                   "thesis Ch. III eq 3-5, Fig 20; MIL-F-8785C 6.2.6 (t_n beta, psi_beta)");
-  if (!st.reason.empty()) return Measurement::indeterminate(std::string(id), "deg", st.reason, st.prov);
+  if (!st.reason.empty())
+    return Measurement::indeterminate(std::string(id), "deg", st.reason, st.prov);
   auto c = component_peak(*st.beta, st.t_search, st.omega, st.sigma, st.kind, o.extrema);
   auto& prov = st.prov;
   if (!c.ok) return Measurement::indeterminate(std::string(id), "deg", c.reason, prov);
   detail::param(prov, "ramp_line_slope_deg_s", c.line.b);
   detail::param(prov, "ramp_line_at_search_start_deg", c.line.a);
-  detail::point(prov, "t_n (Dutch-roll component peak)", c.t_peak,
-                c.value + c.line.at(c.t_peak), st.beta->channel);
+  detail::point(prov, "t_n (Dutch-roll component peak)", c.t_peak, c.value + c.line.at(c.t_peak),
+                st.beta->channel);
   const double tn = c.t_peak - o.input_start_s;
   const double raw = -360.0 * tn / st.period;
   const double psi = wrap_phase_nonpositive_deg(raw);
   detail::param(prov, "t_n_s", tn);
   detail::param(prov, "n", std::round((psi - raw) / 360.0) + 1.0);
-  prov.notes.push_back(fmt::format("ramp line fitted by least squares over [{:.4g}, {:.4g}] s "
-                                   "jointly with a damped sinusoid at 2 pi/T_d",
-                                   st.t_search, st.beta->end_s()));
+  prov.notes.push_back(
+      fmt::format("ramp line fitted by least squares over [{:.4g}, {:.4g}] s "
+                  "jointly with a damped sinusoid at 2 pi/T_d",
+                  st.t_search, st.beta->end_s()));
   return Measurement::measured(std::string(id), psi, "deg", prov);
 }
 
@@ -291,7 +294,8 @@ Measurement angle_impl(const Trace& trace, const PhaseOptions& o) {
                   "first same-kind extrema of the ramp-removed sideslip and roll rate at least k "
                   "tau_R after the input; positive when p leads",
                   "thesis Ch. III eq 3-6, Fig 21; MIL-F-8785C 6.2.6 (angle p/beta), Figures 4-5");
-  if (!st.reason.empty()) return Measurement::indeterminate(std::string(id), "deg", st.reason, st.prov);
+  if (!st.reason.empty())
+    return Measurement::indeterminate(std::string(id), "deg", st.reason, st.prov);
   auto& prov = st.prov;
   auto cb = component_peak(*st.beta, st.t_search, st.omega, st.sigma, st.kind, o.extrema);
   if (!cb.ok) return Measurement::indeterminate(std::string(id), "deg", cb.reason, prov);

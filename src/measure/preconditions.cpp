@@ -22,8 +22,7 @@ std::string_view direction_name(RollDirection d) {
 }
 
 PreparedSignal prepare_signal(const Trace& trace, std::string_view channel,
-                              std::initializer_list<Dimension> accepted,
-                              std::size_t min_samples) {
+                              std::initializer_list<Dimension> accepted, std::size_t min_samples) {
   PreparedSignal out;
   min_samples = std::max<std::size_t>(min_samples, 1);
   if (trace.empty()) {
@@ -31,9 +30,9 @@ PreparedSignal prepare_signal(const Trace& trace, std::string_view channel,
     return out;
   }
   if (trace.size() < min_samples) {
-    out.reason = make_reason(reason::too_few_samples,
-                             fmt::format("{} sample(s), at least {} needed", trace.size(),
-                                         min_samples));
+    out.reason =
+        make_reason(reason::too_few_samples,
+                    fmt::format("{} sample(s), at least {} needed", trace.size(), min_samples));
     return out;
   }
   const auto& t = trace.time();
@@ -43,16 +42,16 @@ PreparedSignal prepare_signal(const Trace& trace, std::string_view channel,
       return out;
     }
     if (i > 0 && !(t[i] > t[i - 1])) {
-      out.reason = make_reason(reason::non_increasing_time,
-                               fmt::format("time[{}] = {} s does not exceed time[{}] = {} s", i,
-                                           t[i], i - 1, t[i - 1]));
+      out.reason = make_reason(
+          reason::non_increasing_time,
+          fmt::format("time[{}] = {} s does not exceed time[{}] = {} s", i, t[i], i - 1, t[i - 1]));
       return out;
     }
   }
   const Channel* c = trace.find(channel);
   if (c == nullptr) {
-    out.reason = make_reason(reason::missing_channel,
-                             fmt::format("the trace has no channel '{}'", channel));
+    out.reason =
+        make_reason(reason::missing_channel, fmt::format("the trace has no channel '{}'", channel));
     return out;
   }
   auto info = lookup_unit(c->unit);
@@ -63,9 +62,9 @@ PreparedSignal prepare_signal(const Trace& trace, std::string_view channel,
   if (!ok_dim) {
     std::string names;
     for (auto d : accepted) names += (names.empty() ? "" : " or ") + std::string(dimension_name(d));
-    out.reason = make_reason(
-        reason::wrong_unit_dimension,
-        fmt::format("channel '{}' is in '{}', expected {}", channel, c->unit, names));
+    out.reason =
+        make_reason(reason::wrong_unit_dimension,
+                    fmt::format("channel '{}' is in '{}', expected {}", channel, c->unit, names));
     return out;
   }
   Signal s;
@@ -76,9 +75,9 @@ PreparedSignal prepare_signal(const Trace& trace, std::string_view channel,
   s.values = trace.values_in(channel, s.unit);
   for (std::size_t i = 0; i < s.values.size(); ++i) {
     if (!std::isfinite(s.values[i])) {
-      out.reason = make_reason(reason::non_finite_value,
-                               fmt::format("{}[{}] = {} at t = {} s", channel, i, s.values[i],
-                                           t[i]));
+      out.reason =
+          make_reason(reason::non_finite_value,
+                      fmt::format("{}[{}] = {} at t = {} s", channel, i, s.values[i], t[i]));
       return out;
     }
   }

@@ -49,8 +49,9 @@ Measurement impl(const Trace& trace, const RollModeOptions& o) {
         const double d = s.values[i] - o.final_value_canonical_unit;
         if (std::isnan(t0) || std::abs(d) > std::abs(k)) k = d, t0 = s.time_s[i];
       }
-      prov.notes.push_back("T0 = the sample of largest |p - p_f| within peak_search_s after "
-                           "the removal");
+      prov.notes.push_back(
+          "T0 = the sample of largest |p - p_f| within peak_search_s after "
+          "the removal");
     } else {
       // p at the removal from the decaying side: linear extrapolation back from the first
       // two samples after it (interpolating across the cusp would underestimate K)
@@ -58,8 +59,9 @@ Measurement impl(const Trace& trace, const RollModeOptions& o) {
       const double ta = s.time_s[i0], tb = s.time_s[i0 + 1];
       const double va = s.values[i0], vb = s.values[i0 + 1];
       k = va + (vb - va) * (t0 - ta) / (tb - ta) - o.final_value_canonical_unit;
-      prov.notes.push_back("T0 = the input removal time; K extrapolated from the two samples "
-                           "after it");
+      prov.notes.push_back(
+          "T0 = the input removal time; K extrapolated from the two samples "
+          "after it");
     }
     detail::point(prov, "T0", t0, k + o.final_value_canonical_unit, s.channel);
     detail::param(prov, "K_deg_s", k);

@@ -82,16 +82,16 @@ Measurement settle_impl(const Trace& trace, const TimeToSteadyStateOptions& o) {
       }
     }
     if (std::isnan(t_ss)) return fail(reason::not_settled, "never enters the band");
-    prov.notes.push_back("first entry rule (first time within the band after the largest "
-                         "excursion)");
+    prov.notes.push_back(
+        "first entry rule (first time within the band after the largest "
+        "excursion)");
   }
-  detail::point(prov, "steady state reached", t_ss,
-                *value_at(s, t_ss), s.channel);
+  detail::point(prov, "steady state reached", t_ss, *value_at(s, t_ss), s.channel);
   return Measurement::measured(std::string(id), t_ss - o.time_origin_s, "s", prov);
 }
 
-Measurement deflection(const Trace& trace, const std::string& ch, std::string_view id,
-                       double from, double to) {
+Measurement deflection(const Trace& trace, const std::string& ch, std::string_view id, double from,
+                       double to) {
   Provenance prov = detail::base("largest |deflection| over the window",
                                  "thesis Ch. IV, Tables IV-XIV (rudder deflection columns)", ch);
   auto prep = prepare_signal(trace, ch, {Dimension::angle}, 2);
@@ -120,8 +120,8 @@ Measurement measure_time_to_steady_state(const Trace& trace,
                          [&] { return settle_impl(trace, options); });
 }
 
-MaxControlDeflectionResult measure_max_control_deflection(
-    const Trace& trace, const MaxControlDeflectionOptions& o) {
+MaxControlDeflectionResult measure_max_control_deflection(const Trace& trace,
+                                                          const MaxControlDeflectionOptions& o) {
   return {detail::guarded(metric::max_rudder_deflection, "deg",
                           [&] {
                             return deflection(trace, o.rudder_channel,

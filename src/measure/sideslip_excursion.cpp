@@ -79,8 +79,8 @@ Measurement dbeta_impl(const Trace& trace, const SideslipMaxChangeOptions& o) {
   detail::param(prov, "window_length_s", len);
   if (!(a >= s.start_s()) || !(b <= s.end_s() + 1e-9 * std::max(1.0, std::abs(b)))) {
     return fail(reason::window_outside_record,
-                fmt::format("window [{:.4g}, {:.4g}] s not inside the record [{:.4g}, {:.4g}] s",
-                            a, b, s.start_s(), s.end_s()));
+                fmt::format("window [{:.4g}, {:.4g}] s not inside the record [{:.4g}, {:.4g}] s", a,
+                            b, s.start_s(), s.end_s()));
   }
   const double bb = std::min(b, s.end_s());
   const double b0 = *value_at(s, a);

@@ -64,7 +64,8 @@ SpiralResult impl(const Trace& trace, const SpiralOptions& o) {
       detail::param(prov, "trend_fit_end_s", tlast);
       detail::param(prov, "trend_lambda_1_s", lambda);
       detail::param(prov, "trend_at_release_deg", std::exp(ln_a));
-      if (lambda != 0.0) detail::param(prov, "trend_ln2_over_abs_lambda_s", std::log(2.0) / std::abs(lambda));
+      if (lambda != 0.0)
+        detail::param(prov, "trend_ln2_over_abs_lambda_s", std::log(2.0) / std::abs(lambda));
     }
   }
   auto trend_time = [&](double level) { return (std::log(level) - ln_a) / lambda; };
@@ -89,9 +90,9 @@ SpiralResult impl(const Trace& trace, const SpiralOptions& o) {
         "exponential trend reaches 2 |phi0|");
     res.time_to_double = measured(metric::spiral_time_to_double, trend_time(2 * u0), pd);
   } else {
-    res.time_to_double = detail::fail(metric::spiral_time_to_double, "s", reason::not_reached,
-                                      "no doubling in the record and too short for a trend fit",
-                                      pd);
+    res.time_to_double =
+        detail::fail(metric::spiral_time_to_double, "s", reason::not_reached,
+                     "no doubling in the record and too short for a trend fit", pd);
   }
   // time to half
   if (t_half) {

@@ -1,10 +1,9 @@
-#include "fqcheck/measure/dutch_roll.hpp"
-
-#include <catch2/catch.hpp>
 #include <algorithm>
+#include <catch2/catch.hpp>
 #include <cmath>
 #include <random>
 
+#include "fqcheck/measure/dutch_roll.hpp"
 #include "fqcheck/measure/preconditions.hpp"
 #include "support.hpp"
 
@@ -42,8 +41,7 @@ TEST_CASE("damped sinusoids: zeta within 1 %, omega_n within 0.5 %", "[dutch_rol
         DutchRollOptions o;
         o.min_peak_fraction = 0.01;
         auto r = measure_dutch_roll(tr, o);
-        INFO("zeta " << zeta << " wn " << wn << " rate " << rate << " "
-                     << r.damping_ratio.reason);
+        INFO("zeta " << zeta << " wn " << wn << " rate " << rate << " " << r.damping_ratio.reason);
         REQUIRE(r.damping_ratio.ok());
         CHECK(r.damping_ratio.value == Approx(zeta).epsilon(0.01));
         CHECK(r.natural_frequency.value == Approx(wn).epsilon(0.005));
@@ -58,7 +56,8 @@ TEST_CASE("damped sinusoids: zeta within 1 %, omega_n within 0.5 %", "[dutch_rol
 
 TEST_CASE("growing oscillation gives negative damping", "[dutch_roll]") {
   for (double zeta : {-0.0044, -0.02, -0.1}) {
-    auto tr = test::make_trace(0, 40, 50, {{"beta", "deg", test::damped_cosine(zeta, 1.02, 0.1, 1.0)}});
+    auto tr =
+        test::make_trace(0, 40, 50, {{"beta", "deg", test::damped_cosine(zeta, 1.02, 0.1, 1.0)}});
     auto r = measure_dutch_roll(tr, {});
     INFO(r.damping_ratio.reason);
     REQUIRE(r.damping_ratio.ok());
@@ -171,7 +170,8 @@ TEST_CASE("dutch roll failure paths", "[dutch_roll]") {
     CHECK(std::isnan(r.natural_frequency.value));
   }
   SECTION("single extremum") {
-    auto tr = test::make_trace(0, 10, 10, {{"beta", "deg", [](double t) { return std::sin(0.3 * t); }}});
+    auto tr =
+        test::make_trace(0, 10, 10, {{"beta", "deg", [](double t) { return std::sin(0.3 * t); }}});
     auto r = measure_dutch_roll(tr, {});
     CHECK(reason_code(r.damping_ratio.reason) == reason::too_few_extrema);
   }
@@ -195,7 +195,8 @@ TEST_CASE("dutch roll failure paths", "[dutch_roll]") {
           reason::window_outside_record);
   }
   SECTION("rate channel in rad/s is converted") {
-    auto tr = test::make_trace(0, 40, 50, {{"p", "rad/s", test::damped_cosine(0.1, 1.0, 0.01, 0.4)}});
+    auto tr =
+        test::make_trace(0, 40, 50, {{"p", "rad/s", test::damped_cosine(0.1, 1.0, 0.01, 0.4)}});
     DutchRollOptions o;
     o.channel = "p";
     auto r = measure_dutch_roll(tr, o);

@@ -1,8 +1,7 @@
-#include "fqcheck/measure/extrema.hpp"
-
 #include <catch2/catch.hpp>
 #include <cmath>
 
+#include "fqcheck/measure/extrema.hpp"
 #include "support.hpp"
 
 using namespace fqcheck;
@@ -66,7 +65,8 @@ TEST_CASE("the published Cruise 2 roll-rate dip at 2.8 s is ignored", "[extrema]
 }
 
 TEST_CASE("clipped, flat and short signals", "[extrema]") {
-  auto clip = sig(test::make_trace(0, 10, 20, {{"x", "deg", [](double t) { return std::min(std::sin(t), 0.8); }}}));
+  auto clip = sig(test::make_trace(
+      0, 10, 20, {{"x", "deg", [](double t) { return std::min(std::sin(t), 0.8); }}}));
   auto r = find_extrema(clip, 0.0, 0.0, 10.0);
   REQUIRE_FALSE(r.extrema.empty());
   CHECK(r.extrema[0].clipped);

@@ -1,8 +1,7 @@
-#include "fqcheck/measure/large_input.hpp"
-
 #include <catch2/catch.hpp>
 #include <cmath>
 
+#include "fqcheck/measure/large_input.hpp"
 #include "support.hpp"
 
 using namespace fqcheck;
@@ -36,20 +35,27 @@ TEST_CASE("published traces: P2/P1 matches the program's quick-check values", "[
 TEST_CASE("first-minimum ratio on an analytic roll response", "[large_input]") {
   // p = 1 - e^{-t} + 0.3 e^{-0.1 t} sin(1.2 t): first peak and minimum found independently by
   // a dense scan of the function.
-  auto f = [](double t) { return t < 0 ? 0.0 : 1 - std::exp(-t) + 0.3 * std::exp(-0.1 * t) * std::sin(1.2 * t); };
+  auto f = [](double t) {
+    return t < 0 ? 0.0 : 1 - std::exp(-t) + 0.3 * std::exp(-0.1 * t) * std::sin(1.2 * t);
+  };
   double p1 = 0, p2 = 0;
   bool got1 = false;
   for (double t = 1e-3; t < 20; t += 1e-4) {
     const double a = f(t - 1e-4), b = f(t), c = f(t + 1e-4);
-    if (!got1 && b > a && b >= c) p1 = b, got1 = true;
-    else if (got1 && b < a && b <= c) { p2 = b; break; }
+    if (!got1 && b > a && b >= c)
+      p1 = b, got1 = true;
+    else if (got1 && b < a && b <= c) {
+      p2 = b;
+      break;
+    }
   }
   auto tr = test::make_trace(-1, 20, 20, {{"p", "deg/s", f}});
   auto m = measure_roll_rate_first_minimum_ratio(tr, {});
   REQUIRE(m.ok());
   CHECK(m.value == Approx(100 * p2 / p1).epsilon(1e-3));
   SECTION("left roll, mirrored") {
-    auto tl = test::make_trace(-1, 20, 20, {{"p", "rad/s", [&](double t) { return -f(t) / 57.29577951308232; }}});
+    auto tl = test::make_trace(
+        -1, 20, 20, {{"p", "rad/s", [&](double t) { return -f(t) / 57.29577951308232; }}});
     FirstMinimumOptions o;
     o.direction = RollDirection::left;
     auto ml = measure_roll_rate_first_minimum_ratio(tl, o);
@@ -69,7 +75,9 @@ TEST_CASE("first-minimum ratio on an analytic roll response", "[large_input]") {
 }
 
 TEST_CASE("first minimum of the opposite sign is reported signed", "[large_input]") {
-  auto f = [](double t) { return t < 0 ? 0.0 : std::exp(-0.05 * t) * std::sin(t) + 0.2 * (1 - std::exp(-t)); };
+  auto f = [](double t) {
+    return t < 0 ? 0.0 : std::exp(-0.05 * t) * std::sin(t) + 0.2 * (1 - std::exp(-t));
+  };
   auto tr = test::make_trace(-1, 15, 50, {{"p", "deg/s", f}});
   auto m = measure_roll_rate_first_minimum_ratio(tr, {});
   REQUIRE(m.ok());
@@ -78,7 +86,8 @@ TEST_CASE("first minimum of the opposite sign is reported signed", "[large_input
 }
 
 TEST_CASE("first-minimum failure paths", "[large_input]") {
-  auto mono = test::make_trace(0, 10, 10, {{"p", "deg/s", [](double t) { return 1 - std::exp(-t); }}});
+  auto mono =
+      test::make_trace(0, 10, 10, {{"p", "deg/s", [](double t) { return 1 - std::exp(-t); }}});
   CHECK(reason_code(measure_roll_rate_first_minimum_ratio(mono, {}).reason) == reason::not_reached);
   auto flat = test::make_trace(0, 10, 10, {{"p", "deg/s", [](double) { return 0.0; }}});
   CHECK(reason_code(measure_roll_rate_first_minimum_ratio(flat, {}).reason) == reason::no_response);
@@ -92,28 +101,33 @@ TEST_CASE("first-minimum failure paths", "[large_input]") {
 TEST_CASE("sideslip at the 90-deg bank change", "[large_input]") {
   // phi = -45 + 30 t (from -45 deg), beta = 0.2 + 0.5 t: 90 deg change at t = 3 s,
   // Delta beta = 1.5 deg, adverse for a right roll.
-  auto tr = test::make_trace(0, 5, 7, {{"phi", "deg", [](double t) { return -45 + 30 * t; }},
-                                       {"beta", "deg", [](double t) { return 0.2 + 0.5 * t; }}});
+  auto tr = test::make_trace(0, 5, 7,
+                             {{"phi", "deg", [](double t) { return -45 + 30 * t; }},
+                              {"beta", "deg", [](double t) { return 0.2 + 0.5 * t; }}});
   auto m = measure_sideslip_at_bank_change(tr, {});
   REQUIRE(m.ok());
   CHECK(m.value == Approx(1.5).epsilon(1e-9));
   CHECK(m.provenance.points.at(0).time_s == Approx(3.0));
   bool adverse = false;
-  for (auto& [k, v] : m.provenance.parameters) if (k == "adverse") adverse = v == 1.0;
+  for (auto& [k, v] : m.provenance.parameters)
+    if (k == "adverse") adverse = v == 1.0;
   CHECK(adverse);
   SECTION("left roll with right sideslip is proverse") {
-    auto tl = test::make_trace(0, 5, 7, {{"phi", "deg", [](double t) { return 45 - 30 * t; }},
-                                         {"beta", "deg", [](double t) { return 0.5 * t; }}});
+    auto tl = test::make_trace(0, 5, 7,
+                               {{"phi", "deg", [](double t) { return 45 - 30 * t; }},
+                                {"beta", "deg", [](double t) { return 0.5 * t; }}});
     SideslipAtBankChangeOptions o;
     o.direction = RollDirection::left;
     auto ml = measure_sideslip_at_bank_change(tl, o);
     REQUIRE(ml.ok());
     CHECK(ml.value == Approx(1.5));
-    for (auto& [k, v] : ml.provenance.parameters) if (k == "adverse") CHECK(v == 0.0);
+    for (auto& [k, v] : ml.provenance.parameters)
+      if (k == "adverse") CHECK(v == 0.0);
   }
   SECTION("not reached") {
-    auto ts = test::make_trace(0, 2, 10, {{"phi", "deg", [](double t) { return 30 * t; }},
-                                          {"beta", "deg", [](double t) { return t; }}});
+    auto ts = test::make_trace(0, 2, 10,
+                               {{"phi", "deg", [](double t) { return 30 * t; }},
+                                {"beta", "deg", [](double t) { return t; }}});
     CHECK(reason_code(measure_sideslip_at_bank_change(ts, {}).reason) == reason::not_reached);
   }
   SECTION("missing bank channel") {
@@ -125,7 +139,8 @@ TEST_CASE("sideslip at the 90-deg bank change", "[large_input]") {
 TEST_CASE("bank angle at time and k", "[large_input]") {
   // phi = 10 (t - 1)^2 after an input at 1 s, sampled at 3 Hz: phi(1 + 2 s) = 40 deg between
   // samples 2.9999/3.3333 (linear interpolation error bounded by the curvature: 0.28 deg)
-  auto tr = test::make_trace(0, 5, 100, {{"phi", "deg", [](double t) { return t < 1 ? 0.0 : 10 * (t - 1) * (t - 1); }}});
+  auto tr = test::make_trace(
+      0, 5, 100, {{"phi", "deg", [](double t) { return t < 1 ? 0.0 : 10 * (t - 1) * (t - 1); }}});
   BankAngleAtTimeOptions o;
   o.input_start_s = 1.0;
   o.time_after_input_s = 2.0;

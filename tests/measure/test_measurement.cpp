@@ -1,13 +1,12 @@
 // The Measurement contract across every measurement of the area: total functions (no
 // exception, named reasons), finite or documented-infinite values.
-#include "fqcheck/measure/measurement.hpp"
-
 #include <catch2/catch.hpp>
 #include <cmath>
 #include <random>
 
 #include "fqcheck/measure/dutch_roll.hpp"
 #include "fqcheck/measure/large_input.hpp"
+#include "fqcheck/measure/measurement.hpp"
 #include "fqcheck/measure/metrics.hpp"
 #include "fqcheck/measure/oscillation_ratio.hpp"
 #include "fqcheck/measure/phase.hpp"
@@ -33,7 +32,8 @@ std::vector<Measurement> run_all(const Trace& tr, const Times& tm) {
   DutchRollOptions d;
   d.input_end_s = tm.end;
   auto dr = measure_dutch_roll(tr, d);
-  add(dr.damping_ratio), add(dr.natural_frequency), add(dr.damping_frequency_product), add(dr.period);
+  add(dr.damping_ratio), add(dr.natural_frequency), add(dr.damping_frequency_product),
+      add(dr.period);
   RollModeOptions rm;
   rm.input_removal_s = tm.removal;
   add(measure_roll_mode_time_constant(tr, rm));
@@ -100,7 +100,8 @@ void check_contract(const std::vector<Measurement>& ms) {
       CHECK_FALSE(std::isnan(m.value));
       if (std::isinf(m.value)) {
         CHECK_FALSE(m.provenance.notes.empty());  // documented infinity
-        CHECK((m.metric == metric::spiral_time_to_double || m.metric == metric::spiral_time_to_half));
+        CHECK(
+            (m.metric == metric::spiral_time_to_double || m.metric == metric::spiral_time_to_half));
       }
       CHECK_FALSE(m.provenance.definition.empty());
       CHECK_FALSE(m.provenance.source.empty());
@@ -115,8 +116,11 @@ void check_contract(const std::vector<Measurement>& ms) {
 
 Trace all_channels(std::vector<double> t, const std::function<double(double)>& f) {
   std::vector<Channel> cs;
-  for (auto [n, u] : std::vector<std::pair<const char*, const char*>>{
-           {"beta", "deg"}, {"p", "deg/s"}, {"phi", "deg"}, {"delta_r", "deg"}, {"delta_r_sas", "deg"}}) {
+  for (auto [n, u] : std::vector<std::pair<const char*, const char*>>{{"beta", "deg"},
+                                                                      {"p", "deg/s"},
+                                                                      {"phi", "deg"},
+                                                                      {"delta_r", "deg"},
+                                                                      {"delta_r_sas", "deg"}}) {
     Channel c{n, u, {}};
     for (double x : t) c.values.push_back(f(x));
     cs.push_back(c);
@@ -140,13 +144,18 @@ TEST_CASE("bad traces give indeterminate results with named reasons", "[measurem
   std::swap(dec[50], dec[51]);
   std::vector<Row> rows;
   rows.push_back({"empty", Trace(), {reason::empty_trace}, true});
-  rows.push_back({"single", all_channels({0.0}, [](double) { return 1.0; }),
-                  {reason::too_few_samples, reason::window_outside_record, reason::missing_parameter},
-                  true});
+  rows.push_back(
+      {"single",
+       all_channels({0.0}, [](double) { return 1.0; }),
+       {reason::too_few_samples, reason::window_outside_record, reason::missing_parameter},
+       true});
   rows.push_back({"nan", all_channels(t10, nan_at), {reason::non_finite_value}, true});
-  rows.push_back({"decreasing", all_channels(dec, [](double t) { return std::sin(t); }),
-                  {reason::non_increasing_time}, true});
-  rows.push_back({"too short", all_channels({0.0, 0.1}, [](double t) { return t; }),
+  rows.push_back({"decreasing",
+                  all_channels(dec, [](double t) { return std::sin(t); }),
+                  {reason::non_increasing_time},
+                  true});
+  rows.push_back({"too short",
+                  all_channels({0.0, 0.1}, [](double t) { return t; }),
                   {reason::too_few_samples, reason::window_outside_record, reason::not_reached,
                    reason::no_response, reason::missing_parameter},
                   true});
@@ -173,7 +182,8 @@ TEST_CASE("constant and clipped traces: oscillation measurements are indetermina
   std::vector<double> t;
   for (int i = 0; i <= 600; ++i) t.push_back(0.05 * i);
   auto constant = all_channels(t, [](double) { return 0.0; });
-  auto clipped = all_channels(t, [](double x) { return std::clamp(2 * std::exp(-0.02 * x) * std::sin(x), -1.0, 1.0); });
+  auto clipped = all_channels(
+      t, [](double x) { return std::clamp(2 * std::exp(-0.02 * x) * std::sin(x), -1.0, 1.0); });
   for (const auto* tr : {&constant, &clipped}) {
     auto ms = run_all(*tr, {});
     check_contract(ms);
@@ -214,13 +224,27 @@ TEST_CASE("randomized traces: every measurement is total", "[measurement][random
     auto f = [&](double x) -> double {
       double v = 0;
       switch (kind) {
-        case 0: v = a * std::exp(-z * w * x) * std::cos(w * x + ph); break;
-        case 1: v = a; break;
-        case 2: v = a * (1 - std::exp(-x / (0.2 + U(gen)))) + std::sin(w * x); break;
-        case 3: v = a * std::exp(z * x); break;
-        case 4: v = std::clamp(a * std::sin(w * x), -std::abs(a) / 2, std::abs(a) / 2); break;
-        case 5: v = a * N(gen); break;
-        default: v = a * x + std::sin(w * x) * std::exp(-0.1 * x); break;
+        case 0:
+          v = a * std::exp(-z * w * x) * std::cos(w * x + ph);
+          break;
+        case 1:
+          v = a;
+          break;
+        case 2:
+          v = a * (1 - std::exp(-x / (0.2 + U(gen)))) + std::sin(w * x);
+          break;
+        case 3:
+          v = a * std::exp(z * x);
+          break;
+        case 4:
+          v = std::clamp(a * std::sin(w * x), -std::abs(a) / 2, std::abs(a) / 2);
+          break;
+        case 5:
+          v = a * N(gen);
+          break;
+        default:
+          v = a * x + std::sin(w * x) * std::exp(-0.1 * x);
+          break;
       }
       v += noise * std::abs(a) * N(gen);
       if (!std::isfinite(v)) v = 0;
@@ -228,11 +252,16 @@ TEST_CASE("randomized traces: every measurement is total", "[measurement][random
       return v;
     };
     std::vector<Channel> cs;
-    for (auto [name, angle] : std::vector<std::pair<const char*, bool>>{
-             {"beta", true}, {"p", false}, {"phi", true}, {"delta_r", true}, {"delta_r_sas", true}}) {
+    for (auto [name, angle] : std::vector<std::pair<const char*, bool>>{{"beta", true},
+                                                                        {"p", false},
+                                                                        {"phi", true},
+                                                                        {"delta_r", true},
+                                                                        {"delta_r_sas", true}}) {
       if (U(gen) < 0.1) continue;  // missing channel
-      const char* unit = U(gen) < 0.9 ? (angle ? units_angle[U(gen) < 0.7 ? 0 : 1] : units_rate[U(gen) < 0.7 ? 0 : 1])
-                                      : (angle ? units_angle[2 + (U(gen) < 0.5)] : units_rate[2 + (U(gen) < 0.5)]);
+      const char* unit =
+          U(gen) < 0.9
+              ? (angle ? units_angle[U(gen) < 0.7 ? 0 : 1] : units_rate[U(gen) < 0.7 ? 0 : 1])
+              : (angle ? units_angle[2 + (U(gen) < 0.5)] : units_rate[2 + (U(gen) < 0.5)]);
       Channel c{name, unit, {}};
       for (double x : t) c.values.push_back(f(x));
       cs.push_back(std::move(c));

@@ -1,8 +1,7 @@
-#include "fqcheck/measure/oscillation_ratio.hpp"
-
 #include <catch2/catch.hpp>
 #include <cmath>
 
+#include "fqcheck/measure/oscillation_ratio.hpp"
 #include "support.hpp"
 
 using namespace fqcheck;
@@ -64,16 +63,21 @@ Peaks dense_peaks(const std::function<double(double)>& f, double t0, double t1) 
   for (double t = t0 + h; t < t1 && k < 3; t += h) {
     const double a = f(t - h), b = f(t), c = f(t + h);
     const bool mx = b > a && b >= c, mn = b < a && b <= c;
-    if (k == 0 && mx) p.x1 = b, ++k;
-    else if (k == 1 && mn) p.x2 = b, ++k;
-    else if (k == 2 && mx) p.x3 = b, ++k;
+    if (k == 0 && mx)
+      p.x1 = b, ++k;
+    else if (k == 1 && mn)
+      p.x2 = b, ++k;
+    else if (k == 2 && mx)
+      p.x3 = b, ++k;
   }
   return p;
 }
 }  // namespace
 
 TEST_CASE("analytic roll responses: both formulas, threshold at 0.2", "[oscillation_ratio]") {
-  auto f = [](double t) { return t <= 0 ? 0.0 : 1 - std::exp(-1.5 * t) + 0.4 * std::exp(-0.08 * t) * std::sin(1.1 * t); };
+  auto f = [](double t) {
+    return t <= 0 ? 0.0 : 1 - std::exp(-1.5 * t) + 0.4 * std::exp(-0.08 * t) * std::sin(1.1 * t);
+  };
   auto pk = dense_peaks(f, 0, 30);
   auto tr = test::make_trace(-1, 30, 25, {{"p", "deg/s", f}});
   const std::vector<std::pair<double, double>> table = {
@@ -93,21 +97,27 @@ TEST_CASE("analytic roll responses: both formulas, threshold at 0.2", "[oscillat
 }
 
 TEST_CASE("monotonic roll rate gives 0 with a note; failure paths", "[oscillation_ratio]") {
-  auto mono = test::make_trace(-1, 10, 20, {{"p", "deg/s", [](double t) { return t < 0 ? 0 : 1 - std::exp(-2 * t); }}});
+  auto mono = test::make_trace(
+      -1, 10, 20, {{"p", "deg/s", [](double t) { return t < 0 ? 0 : 1 - std::exp(-2 * t); }}});
   auto m = measure_roll_rate_oscillation_ratio(mono, {});
   REQUIRE(m.ok());
   CHECK(m.value == 0.0);
   REQUIRE_FALSE(m.provenance.notes.empty());
   // peak but record ends before the minimum
-  auto shortrec = test::make_trace(-1, 4, 20, {{"p", "deg/s", [](double t) { return t < 0 ? 0 : std::sin(0.8 * t); }}});
-  CHECK(reason_code(measure_roll_rate_oscillation_ratio(shortrec, {}).reason) == reason::not_reached);
+  auto shortrec = test::make_trace(
+      -1, 4, 20, {{"p", "deg/s", [](double t) { return t < 0 ? 0 : std::sin(0.8 * t); }}});
+  CHECK(reason_code(measure_roll_rate_oscillation_ratio(shortrec, {}).reason) ==
+        reason::not_reached);
   auto flat = test::make_trace(0, 10, 20, {{"p", "deg/s", [](double) { return 0.5; }}});
   CHECK(reason_code(measure_roll_rate_oscillation_ratio(flat, {}).reason) == reason::no_response);
 }
 
 TEST_CASE("bank oscillation ratio after an impulse", "[oscillation_ratio]") {
   // phi = 10 (1 - e^{-2t}) + 1.5 e^{-0.1 t} sin(0.9 t): overshoot, drop-back, second rise
-  auto f = [](double t) { return t <= 0 ? 0.0 : 10 * (1 - std::exp(-2 * t)) + 1.5 * std::exp(-0.1 * t) * std::sin(0.9 * t); };
+  auto f = [](double t) {
+    return t <= 0 ? 0.0
+                  : 10 * (1 - std::exp(-2 * t)) + 1.5 * std::exp(-0.1 * t) * std::sin(0.9 * t);
+  };
   auto pk = dense_peaks(f, 0, 30);
   auto tr = test::make_trace(-1, 30, 20, {{"phi", "deg", f}});
   OscillationRatioOptions o;
@@ -117,7 +127,10 @@ TEST_CASE("bank oscillation ratio after an impulse", "[oscillation_ratio]") {
   CHECK(m.metric == "bank_oscillation_ratio");
   CHECK(m.value == Approx((pk.x1 + pk.x3 - 2 * pk.x2) / (pk.x1 + pk.x3 + 2 * pk.x2)).epsilon(1e-3));
   // staircase: phi-dot wobbles without changing sign -> 0 with a note
-  auto g = [](double t) { return t <= 0 ? 0.0 : 10 * (1 - std::exp(-0.3 * t)) + 0.3 * std::sin(1.0 * t) * std::exp(-0.3 * t); };
+  auto g = [](double t) {
+    return t <= 0 ? 0.0
+                  : 10 * (1 - std::exp(-0.3 * t)) + 0.3 * std::sin(1.0 * t) * std::exp(-0.3 * t);
+  };
   auto ts = test::make_trace(-1, 8, 20, {{"phi", "deg", g}});
   auto ms = measure_bank_oscillation_ratio(ts, o);
   REQUIRE(ms.ok());

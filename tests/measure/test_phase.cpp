@@ -1,8 +1,7 @@
-#include "fqcheck/measure/phase.hpp"
-
 #include <catch2/catch.hpp>
 #include <cmath>
 
+#include "fqcheck/measure/phase.hpp"
 #include "support.hpp"
 
 using namespace fqcheck;
@@ -36,7 +35,9 @@ TEST_CASE("delay-free sinusoids on ramps: psi_beta and angle p/beta within 1 deg
     for (double psib : psis) {
       for (double lead : {4.0, 92.0, 122.0, 180.0, 307.0}) {
         const double psip = psib + lead;
-        auto beta = [&](double t) { return 0.4 * std::cos(w * t + psib * kPi / 180) + 0.03 * t + 0.1; };
+        auto beta = [&](double t) {
+          return 0.4 * std::cos(w * t + psib * kPi / 180) + 0.03 * t + 0.1;
+        };
         auto p = [&](double t) { return std::cos(w * t + psip * kPi / 180) + 0.8 - 0.02 * t; };
         auto tr = test::make_trace(0, 6 * td, 20, {{"beta", "deg", beta}, {"p", "deg/s", p}});
         for (bool given_period : {true, false}) {

@@ -1,8 +1,7 @@
-#include "fqcheck/measure/preconditions.hpp"
-
 #include <catch2/catch.hpp>
 #include <cmath>
 
+#include "fqcheck/measure/preconditions.hpp"
 #include "support.hpp"
 
 using namespace fqcheck;
@@ -17,13 +16,20 @@ TEST_CASE("prepare_signal refuses bad data with a named reason", "[preconditions
   std::vector<Row> rows;
   rows.push_back({Trace(), reason::empty_trace});
   rows.push_back({Trace({0.0}, {Channel{"beta", "deg", {1.0}}}), reason::too_few_samples});
-  rows.push_back({Trace({0.0, nan, 2.0}, {Channel{"beta", "deg", {1, 2, 3}}}), reason::non_finite_time});
-  rows.push_back({Trace({0.0, 2.0, 1.0}, {Channel{"beta", "deg", {1, 2, 3}}}), reason::non_increasing_time});
-  rows.push_back({Trace({0.0, 1.0, 1.0}, {Channel{"beta", "deg", {1, 2, 3}}}), reason::non_increasing_time});
-  rows.push_back({Trace({0.0, 1.0, 2.0}, {Channel{"p", "deg/s", {1, 2, 3}}}), reason::missing_channel});
-  rows.push_back({Trace({0.0, 1.0, 2.0}, {Channel{"beta", "deg/s", {1, 2, 3}}}), reason::wrong_unit_dimension});
-  rows.push_back({Trace({0.0, 1.0, 2.0}, {Channel{"beta", "deg", {1, INFINITY, 3}}}), reason::non_finite_value});
-  rows.push_back({Trace({0.0, 1.0, 2.0}, {Channel{"beta", "deg", {1, nan, 3}}}), reason::non_finite_value});
+  rows.push_back(
+      {Trace({0.0, nan, 2.0}, {Channel{"beta", "deg", {1, 2, 3}}}), reason::non_finite_time});
+  rows.push_back(
+      {Trace({0.0, 2.0, 1.0}, {Channel{"beta", "deg", {1, 2, 3}}}), reason::non_increasing_time});
+  rows.push_back(
+      {Trace({0.0, 1.0, 1.0}, {Channel{"beta", "deg", {1, 2, 3}}}), reason::non_increasing_time});
+  rows.push_back(
+      {Trace({0.0, 1.0, 2.0}, {Channel{"p", "deg/s", {1, 2, 3}}}), reason::missing_channel});
+  rows.push_back({Trace({0.0, 1.0, 2.0}, {Channel{"beta", "deg/s", {1, 2, 3}}}),
+                  reason::wrong_unit_dimension});
+  rows.push_back({Trace({0.0, 1.0, 2.0}, {Channel{"beta", "deg", {1, INFINITY, 3}}}),
+                  reason::non_finite_value});
+  rows.push_back(
+      {Trace({0.0, 1.0, 2.0}, {Channel{"beta", "deg", {1, nan, 3}}}), reason::non_finite_value});
   for (const auto& r : rows) {
     auto p = prepare_signal(r.trace, "beta", {Dimension::angle}, 3);
     INFO(p.reason);

@@ -1,8 +1,7 @@
-#include "fqcheck/measure/roll_mode.hpp"
-
 #include <catch2/catch.hpp>
 #include <cmath>
 
+#include "fqcheck/measure/roll_mode.hpp"
 #include "support.hpp"
 
 using namespace fqcheck;
@@ -35,7 +34,8 @@ TEST_CASE("first-order decay after removal: tau within 1 %", "[roll_mode]") {
 TEST_CASE("rise form: 63.2 % of the steady roll rate", "[roll_mode]") {
   for (double tau : {0.5, 1.1, 2.0}) {
     auto f = [&](double t) { return t < 1 ? 0.3 : 0.3 - 4 * (1 - std::exp(-(t - 1) / tau)); };
-    auto tr = test::make_trace(0, 1 + 12 * tau, 50, {{"p", "rad/s", [&](double t) { return f(t) / 57.29577951308232; }}});
+    auto tr = test::make_trace(
+        0, 1 + 12 * tau, 50, {{"p", "rad/s", [&](double t) { return f(t) / 57.29577951308232; }}});
     RollModeOptions o;
     o.form = RollModeForm::rise_after_step;
     o.input_start_s = 1.0;
@@ -49,7 +49,8 @@ TEST_CASE("rise form: 63.2 % of the steady roll rate", "[roll_mode]") {
 }
 
 TEST_CASE("roll mode failure paths", "[roll_mode]") {
-  auto decay = test::make_trace(0, 1, 20, {{"p", "deg/s", [](double t) { return std::exp(-t / 2); }}});
+  auto decay =
+      test::make_trace(0, 1, 20, {{"p", "deg/s", [](double t) { return std::exp(-t / 2); }}});
   RollModeOptions o;
   CHECK(reason_code(measure_roll_mode_time_constant(decay, o).reason) == reason::missing_parameter);
   o.input_removal_s = 0.0;
@@ -58,8 +59,10 @@ TEST_CASE("roll mode failure paths", "[roll_mode]") {
   CHECK(reason_code(measure_roll_mode_time_constant(zero, o).reason) == reason::no_response);
   RollModeOptions r;
   r.form = RollModeForm::rise_after_step;
-  auto osc = test::make_trace(0, 5, 20, {{"p", "deg/s", [](double t) { return 1 + std::sin(3 * t); }}});
+  auto osc =
+      test::make_trace(0, 5, 20, {{"p", "deg/s", [](double t) { return 1 + std::sin(3 * t); }}});
   CHECK(reason_code(measure_roll_mode_time_constant(osc, r).reason) == reason::not_settled);
   auto bank = test::make_trace(0, 5, 20, {{"p", "deg", [](double t) { return t; }}});
-  CHECK(reason_code(measure_roll_mode_time_constant(bank, o).reason) == reason::wrong_unit_dimension);
+  CHECK(reason_code(measure_roll_mode_time_constant(bank, o).reason) ==
+        reason::wrong_unit_dimension);
 }

@@ -1,8 +1,7 @@
-#include "fqcheck/measure/sideslip_excursion.hpp"
-
 #include <catch2/catch.hpp>
 #include <cmath>
 
+#include "fqcheck/measure/sideslip_excursion.hpp"
 #include "support.hpp"
 
 using namespace fqcheck;
@@ -54,7 +53,8 @@ TEST_CASE("Delta beta_max window and amount rules", "[sideslip]") {
     REQUIRE(m.ok());
     CHECK(m.value == Approx(expected).epsilon(1e-4));
     CHECK(m.provenance.window_end_s == Approx(wend));
-    for (auto& [k, v] : m.provenance.parameters) if (k == "adverse") CHECK(v == 0.0);  // proverse
+    for (auto& [k, v] : m.provenance.parameters)
+      if (k == "adverse") CHECK(v == 0.0);  // proverse
   }
   // short period: the window is 2 s
   SideslipMaxChangeOptions o;
@@ -77,7 +77,8 @@ TEST_CASE("small-input bank change within 1.7 T_d and max(T_d, 2 s)", "[sideslip
   CHECK(r.within_1_7_dutch_roll_periods.value == Approx(5 * 6.8));
   CHECK(r.within_dutch_roll_period_or_2s.value == Approx(20.0));
   o.dutch_roll_period_s = 1.0;
-  CHECK(measure_small_input_bank_change(tr, o).within_dutch_roll_period_or_2s.value == Approx(10.0));
+  CHECK(measure_small_input_bank_change(tr, o).within_dutch_roll_period_or_2s.value ==
+        Approx(10.0));
   o.dutch_roll_period_s.reset();
   CHECK(reason_code(measure_small_input_bank_change(tr, o).within_1_7_dutch_roll_periods.reason) ==
         reason::missing_parameter);

@@ -1,8 +1,7 @@
-#include "fqcheck/measure/spiral.hpp"
-
 #include <catch2/catch.hpp>
 #include <cmath>
 
+#include "fqcheck/measure/spiral.hpp"
 #include "support.hpp"
 
 using namespace fqcheck;
@@ -64,7 +63,8 @@ TEST_CASE("release later in the record; failure paths", "[spiral]") {
   CHECK(measure_spiral(tr, o).time_to_double.value == Approx(10).epsilon(0.01));
   auto zero = test::make_trace(0, 30, 10, {{"phi", "deg", [](double) { return 0.0; }}});
   CHECK(reason_code(measure_spiral(zero, {}).time_to_double.reason) == reason::no_response);
-  auto shortrec = test::make_trace(0, 3, 10, {{"phi", "deg", [](double t) { return 20 + t * 0.1; }}});
+  auto shortrec =
+      test::make_trace(0, 3, 10, {{"phi", "deg", [](double t) { return 20 + t * 0.1; }}});
   CHECK(reason_code(measure_spiral(shortrec, {}).time_to_double.reason) == reason::not_reached);
   o.release_s = 100;
   CHECK(reason_code(measure_spiral(tr, o).time_to_half.reason) == reason::window_outside_record);

@@ -52,10 +52,10 @@ struct DutchRollOptions {
 };
 
 struct DutchRollResult {
-  Measurement damping_ratio;               // dutch_roll_damping_ratio, "1"
-  Measurement natural_frequency;           // dutch_roll_natural_frequency, "rad/s"
-  Measurement damping_frequency_product;   // dutch_roll_damping_frequency_product, "rad/s"
-  Measurement period;                      // dutch_roll_period, "s"
+  Measurement damping_ratio;              // dutch_roll_damping_ratio, "1"
+  Measurement natural_frequency;          // dutch_roll_natural_frequency, "rad/s"
+  Measurement damping_frequency_product;  // dutch_roll_damping_frequency_product, "rad/s"
+  Measurement period;                     // dutch_roll_period, "s"
 };
 
 DutchRollResult measure_dutch_roll(const Trace& trace, const DutchRollOptions& options = {});

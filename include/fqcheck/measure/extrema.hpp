@@ -42,16 +42,16 @@ struct Extremum {
   double value = 0.0;      // refined value, canonical unit of the signal
   double deviation = 0.0;  // value - reference
   std::size_t sample_index = 0;
-  bool refined = false;    // parabolic vertex used
-  bool confirmed = true;   // followed by a reversal of at least h
+  bool refined = false;   // parabolic vertex used
+  bool confirmed = true;  // followed by a reversal of at least h
   bool clipped = false;
 };
 
 struct ExtremumOptions {
-  double ripple_fraction = 0.03;         // h = ripple_fraction * largest excursion
-  double smoothing_half_width_s = 0.0;   // detection on a moving average (0 = raw samples)
-  double parabola_half_width_s = 0.0;    // 0 = three-point parabola
-  std::size_t clip_min_samples = 3;      // identical consecutive samples at an extremum
+  double ripple_fraction = 0.03;        // h = ripple_fraction * largest excursion
+  double smoothing_half_width_s = 0.0;  // detection on a moving average (0 = raw samples)
+  double parabola_half_width_s = 0.0;   // 0 = three-point parabola
+  std::size_t clip_min_samples = 3;     // identical consecutive samples at an extremum
 };
 
 struct ExtremaResult {

@@ -52,7 +52,7 @@ Measurement measure_sideslip_at_bank_change(const Trace& trace,
 struct BankAngleAtTimeOptions {
   std::string channel{channels::bank};
   double input_start_s = 0.0;
-  double time_after_input_s = std::numeric_limits<double>::quiet_NaN();       // required
+  double time_after_input_s = std::numeric_limits<double>::quiet_NaN();        // required
   double required_bank_change_deg = std::numeric_limits<double>::quiet_NaN();  // for k
   RollDirection direction = RollDirection::right;
 };

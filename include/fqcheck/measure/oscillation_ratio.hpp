@@ -36,7 +36,7 @@ struct OscillationRatioOptions {
   // x before the input (deg/s or deg); default: interpolated at input_start_s (which must
   // then lie inside the record)
   std::optional<double> pre_input_value_canonical_unit;
-  std::optional<double> damping_ratio;   // selects the formula
+  std::optional<double> damping_ratio;  // selects the formula
   double formula_threshold_damping_ratio = 0.2;
   RollDirection direction = RollDirection::right;
   ExtremumOptions extrema{};

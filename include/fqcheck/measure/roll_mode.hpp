@@ -35,11 +35,11 @@ enum class DecayOrigin { peak_after_removal, at_removal };
 struct RollModeOptions {
   std::string channel{channels::roll_rate};
   RollModeForm form = RollModeForm::decay_after_removal;
-  double input_start_s = 0.0;  // rise form: the step's start
+  double input_start_s = 0.0;                                         // rise form: the step's start
   double input_removal_s = std::numeric_limits<double>::quiet_NaN();  // decay form: required
   DecayOrigin origin = DecayOrigin::peak_after_removal;
   double peak_search_s = 1.0;
-  double final_value_canonical_unit = 0.0;  // p_f, deg/s
+  double final_value_canonical_unit = 0.0;            // p_f, deg/s
   std::optional<double> steady_value_canonical_unit;  // rise form p_ss, deg/s
   double steady_window_s = 1.0;
   double steady_tolerance_fraction = 0.02;

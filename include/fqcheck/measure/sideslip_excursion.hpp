@@ -48,8 +48,8 @@ struct SmallInputBankChangeOptions {
   RollDirection direction = RollDirection::right;
 };
 struct SmallInputBankChangeResult {
-  Measurement within_1_7_dutch_roll_periods;     // 3.3.2.2.1 window
-  Measurement within_dutch_roll_period_or_2s;    // 3.3.2.4.1 window
+  Measurement within_1_7_dutch_roll_periods;   // 3.3.2.2.1 window
+  Measurement within_dutch_roll_period_or_2s;  // 3.3.2.4.1 window
 };
 SmallInputBankChangeResult measure_small_input_bank_change(
     const Trace& trace, const SmallInputBankChangeOptions& options = {});
