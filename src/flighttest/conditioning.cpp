@@ -251,14 +251,13 @@ SpikeReport hampel_filter(std::vector<double>& values, const std::vector<double>
   SpikeReport report;
   const std::size_t n = values.size();
   if (n < 3 || half_width == 0) return report;
-  const std::vector<double> original = values;
-  std::vector<double> window;
-  window.reserve(2 * half_width + 1);
-  std::vector<double> dev;
-  dev.reserve(2 * half_width + 1);
-  auto sorted_median = [](std::vector<double>& w) {
-    // insertion sort: windows are small
-    for (std::size_t a = 1; a < w.size(); ++a) {
+  // Replacements are collected and applied after the pass, so every window sees the original
+  // samples without a copy of the channel.
+  std::vector<std::pair<std::size_t, double>> replacements;
+  std::vector<double> window(2 * half_width + 1);
+  std::vector<double> dev(2 * half_width + 1);
+  auto sorted_median = [](double* w, std::size_t m) {
+    for (std::size_t a = 1; a < m; ++a) {  // insertion sort: windows are small
       const double v = w[a];
       std::size_t b = a;
       while (b > 0 && w[b - 1] > v) {
@@ -267,30 +266,39 @@ SpikeReport hampel_filter(std::vector<double>& values, const std::vector<double>
       }
       w[b] = v;
     }
-    const std::size_t m = w.size() / 2;
-    return w.size() % 2 ? w[m] : 0.5 * (w[m - 1] + w[m]);
+    return m % 2 ? w[m / 2] : 0.5 * (w[m / 2 - 1] + w[m / 2]);
   };
   for (std::size_t i = 0; i < n; ++i) {
-    const double x = original[i];
+    const double x = values[i];
     if (!std::isfinite(x)) continue;
     const std::size_t lo = i >= half_width ? i - half_width : 0;
     const std::size_t hi = std::min(n - 1, i + half_width);
-    window.clear();
+    std::size_t m = 0;
+    double lo_v = x, hi_v = x;
     for (std::size_t k = lo; k <= hi; ++k) {
-      if (std::isfinite(original[k])) window.push_back(original[k]);
+      const double v = values[k];
+      if (!std::isfinite(v)) continue;
+      window[m++] = v;
+      lo_v = std::min(lo_v, v);
+      hi_v = std::max(hi_v, v);
     }
-    if (window.size() < 3) continue;
-    const double med = sorted_median(window);
+    if (m < 3) continue;
+    // The median lies in [lo_v, hi_v]: when x is within the floor of both ends, it cannot
+    // deviate from the median by more than the floor.
+    if (x - lo_v <= min_deviation && hi_v - x <= min_deviation) continue;
+    const double med = sorted_median(window.data(), m);
     const double d = std::abs(x - med);
     if (d <= min_deviation) continue;
-    dev.clear();
-    for (double w : window) dev.push_back(std::abs(w - med));
-    const double mad = sorted_median(dev);
+    for (std::size_t k = 0; k < m; ++k) dev[k] = std::abs(window[k] - med);
+    const double mad = sorted_median(dev.data(), m);
     if (d <= n_sigma * 1.4826 * mad) continue;
+    replacements.emplace_back(i, med);
+  }
+  for (const auto& [i, med] : replacements) {
     values[i] = med;
     if (report.times_s.size() < 20 && i < time_s.size()) report.times_s.push_back(time_s[i]);
-    ++report.replaced;
   }
+  report.replaced = replacements.size();
   return report;
 }
 
@@ -337,8 +345,9 @@ std::optional<double> estimate_oscillation_frequency_rad_s(const std::vector<dou
                                                            double dt_s, double f_min_hz,
                                                            double f_max_hz) {
   if (!(dt_s > 0.0) || !(f_max_hz > f_min_hz) || !(f_min_hz > 0.0)) return std::nullopt;
-  // Block-average down to <= 10 Hz, then first differences (whitens steps and ramps).
-  const auto m = std::max<std::size_t>(1, static_cast<std::size_t>(std::floor(0.1 / dt_s)));
+  // Block-average down to <= 5 Hz (Nyquist 2.5 Hz > f_max), then first differences (whitens
+  // steps and ramps).
+  const auto m = std::max<std::size_t>(1, static_cast<std::size_t>(std::floor(0.2 / dt_s + 1e-9)));
   const double dtd = dt_s * static_cast<double>(m);
   std::vector<double> x;
   x.reserve(values.size() / m + 1);

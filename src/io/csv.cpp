@@ -95,7 +95,11 @@ NumberParse parse_number(std::string_view s, double& out) {
 class LineReader {
  public:
   LineReader(std::istream& in, std::size_t max_line, const std::string& source)
-      : in_(in), max_line_(max_line), source_(source), buf_(kChunkBytes + max_line + 1) {}
+      : in_(in),
+        max_line_(max_line),
+        source_(source),
+        capacity_(kChunkBytes + max_line + 1),
+        buf_(std::min<std::size_t>(capacity_, 64 * 1024)) {}
 
   bool next(std::string_view& line) {
     for (;;) {
@@ -131,6 +135,11 @@ class LineReader {
         pos_ = 0;
         end_ = avail;
       }
+      if (end_ == buf_.size()) {
+        // A line longer than the buffer: grow (start small, so that small inputs stay cheap),
+        // up to one chunk plus the line cap.
+        buf_.resize(std::min(capacity_, 2 * buf_.size()));
+      }
       in_.read(buf_.data() + end_, static_cast<std::streamsize>(buf_.size() - end_));
       const auto got = static_cast<std::size_t>(in_.gcount());
       end_ += got;
@@ -155,6 +164,7 @@ class LineReader {
   std::istream& in_;
   std::size_t max_line_;
   const std::string& source_;
+  std::size_t capacity_;
   std::vector<char> buf_;
   std::size_t pos_ = 0;
   std::size_t end_ = 0;
@@ -351,15 +361,16 @@ void Parser::parse_header(std::string_view line, long line_no) {
     }
     table_.columns.push_back(std::move(col));
   }
-  if (!options_.time_column_names.empty()) {
-    for (std::size_t k = 0; k < table_.columns.size() && !table_.time_column; ++k) {
-      for (const auto& n : options_.time_column_names) {
-        if (iequals(table_.columns[k].name, n)) {
-          table_.time_column = k;
-          break;
-        }
-      }
+  for (std::size_t k = 0; k < table_.columns.size(); ++k) {
+    bool is_time = false;
+    for (const auto& n : options_.time_column_names) is_time = is_time || iequals(table_.columns[k].name, n);
+    if (!is_time) continue;
+    if (table_.time_column) {
+      const auto& first_time = table_.columns[*table_.time_column];
+      fail(line_no, table_.columns[k].header_column, table_.columns[k].header,
+           fmt::format("a second time column (first: '{}')", first_time.header));
     }
+    table_.time_column = k;
   }
 }
 
@@ -666,7 +677,15 @@ Trace table_to_trace(CsvTable table) {
   }
   std::vector<double> time = std::move(tcol.values);
   if (to_s != 1.0) {
-    for (auto& t : time) t *= to_s;
+    for (std::size_t i = 0; i < time.size(); ++i) {
+      time[i] *= to_s;
+      if (!std::isfinite(time[i]) || (i > 0 && !(time[i] > time[i - 1]))) {
+        throw InputError({table.source, table.first_data_line, tcol.header_column, tcol.header},
+                         fmt::format("time sample {} out of range or not increasing after "
+                                     "conversion to s",
+                                     i + 1));
+      }
+    }
   }
   std::vector<Channel> channels;
   channels.reserve(table.columns.size());

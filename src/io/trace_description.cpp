@@ -388,19 +388,16 @@ Trace apply_trace_description(CsvTable table, const TraceDescription& d) {
   }
   const double to_s = tinfo->to_canonical * d.time.scale;
   std::vector<double> time = std::move(tcol.values);
-  for (std::size_t i = 1; i < time.size(); ++i) {
-    if (!(time[i] > time[i - 1]) || std::isnan(time[i])) {
+  // Normally checked while streaming (read_described_trace); re-checked after conversion
+  // (an overflow or underflow of the unit factor can break it).
+  for (std::size_t i = 0; i < time.size(); ++i) {
+    time[i] *= to_s;
+    if (!std::isfinite(time[i]) || (i > 0 && !(time[i] > time[i - 1]))) {
       throw InputError({table.source, table.first_data_line, tcol.header_column, tcol.header},
-                       fmt::format("time is not strictly increasing at sample {} ({} after {})",
-                                   i + 1, time[i], time[i - 1]));
+                       fmt::format("time sample {} missing, out of range or not strictly "
+                                   "increasing (after conversion to s)",
+                                   i + 1));
     }
-  }
-  if (!time.empty() && std::isnan(time.front())) {
-    throw InputError({table.source, table.first_data_line, tcol.header_column, tcol.header},
-                     "missing time value");
-  }
-  if (to_s != 1.0) {
-    for (auto& t : time) t *= to_s;
   }
 
   std::map<std::string, std::string> metadata = d.metadata;
@@ -447,7 +444,14 @@ Trace apply_trace_description(CsvTable table, const TraceDescription& d) {
     }
     const double gain = m.sign * convention_sign * *factor;
     std::vector<double> v = std::move(col.values);
-    for (auto& x : v) x = gain * (x * m.scale + m.offset);
+    for (auto& x : v) {
+      x = gain * (x * m.scale + m.offset);
+      if (std::isinf(x)) {
+        throw InputError(place(m.where), fmt::format("column '{}': a value overflows after scale, "
+                                                     "offset and unit conversion",
+                                                     col.header));
+      }
+    }
     metadata["map." + m.channel] =
         fmt::format("{} [{}] scale {} offset {} sign {}{}", col.header, *unit, m.scale, m.offset,
                     m.sign, convention_sign < 0 ? " (standard aileron convention: flipped)" : "");

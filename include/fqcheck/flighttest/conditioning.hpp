@@ -113,9 +113,10 @@ std::optional<QuietWindow> initial_quiet_window(const Trace& trace, double thres
 // Returns false (values untouched) when cutoff_hz >= 0.4 x Nyquist or the inputs are invalid.
 bool lowpass_zero_phase(std::vector<double>& values, double dt_s, double cutoff_hz);
 
-// Periodogram peak of the linearly detrended signal over [f_min, f_max] Hz (decimated to
-// <= 10 Hz first), in rad/s; nullopt when the signal is flat, too short (< 2 periods of
-// f_min... i.e. < 2 / f_min seconds) or the peak lies on the band edge.
+// Periodogram peak (600 frequencies in [f_min, f_max] Hz, parabolic refinement) of the first
+// differences of the signal block-averaged to <= 5 Hz (differencing whitens steps and ramps
+// so that the oscillation stands out), in rad/s; nullopt when the signal is flat, shorter than
+// 2 / f_min seconds, f_max is above the decimated Nyquist, or the peak lies on the band edge.
 std::optional<double> estimate_oscillation_frequency_rad_s(const std::vector<double>& values,
                                                            double dt_s, double f_min_hz = 0.05,
                                                            double f_max_hz = 1.5);
