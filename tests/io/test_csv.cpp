@@ -299,6 +299,16 @@ TEST_CASE("csv: odd but valid input", "[io][csv]") {
   CHECK(m.where().line == 3);
   CHECK(m.where().column == 1);
   CHECK_THAT(m.message(), Catch::Contains("missing time"));
+  // Long but legal lines (the line buffer grows from 64 KiB to the cap).
+  const auto big = parse("# " + std::string(700000, 'x') + "\ntime_s,a\n0,1\n1," +
+                         std::string(300000, '0') + "2\n");
+  CHECK(big.rows() == 2);
+  CHECK(big.columns[1].values[1] == 2.0);
+  CHECK(big.comments.front().size() == 700000);
+  // Two time columns are ambiguous.
+  const auto two = parse_error("time_s,t_ms\n0,1\n");
+  CHECK(two.where().column == 8);
+  CHECK_THAT(two.message(), Catch::Contains("second time column"));
   // A CR inside a line is rejected.
   const auto cr = parse_error("time_s,a\n0,1\r2\n");
   CHECK(cr.where().line == 2);
