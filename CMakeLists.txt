@@ -47,12 +47,13 @@ fqcheck_area(measure  DEPS fqcheck::core)
 fqcheck_area(criteria DEPS fqcheck::measure tomlplusplus::tomlplusplus)
 fqcheck_area(io       DEPS fqcheck::sim fqcheck::measure tomlplusplus::tomlplusplus)
 fqcheck_area(flighttest DEPS fqcheck::measure fqcheck::io)
-fqcheck_area(report   DEPS fqcheck::io fqcheck::flighttest fqcheck::modal fqcheck::measure fqcheck::criteria
-                           nlohmann_json::nlohmann_json)
+fqcheck_area(evaluation DEPS fqcheck::io fqcheck::flighttest fqcheck::modal fqcheck::measure
+                             fqcheck::criteria)
+fqcheck_area(report   DEPS fqcheck::evaluation nlohmann_json::nlohmann_json)
 fqcheck_area(cli      DEPS fqcheck::report CLI11::CLI11)
 
 add_library(fqcheck_all INTERFACE)
-target_link_libraries(fqcheck_all INTERFACE fqcheck::cli fqcheck::report fqcheck::flighttest fqcheck::io
+target_link_libraries(fqcheck_all INTERFACE fqcheck::cli fqcheck::report fqcheck::evaluation fqcheck::flighttest fqcheck::io
   fqcheck::sim fqcheck::modal fqcheck::measure fqcheck::criteria fqcheck::model
   fqcheck::control fqcheck::core)
 add_library(fqcheck::fqcheck ALIAS fqcheck_all)

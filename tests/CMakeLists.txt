@@ -36,6 +36,6 @@ function(fqcheck_area_tests area)
                        WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
 endfunction()
 
-foreach(area core model control sim modal measure criteria io flighttest report cli golden)
+foreach(area core model control sim modal measure criteria io flighttest evaluation report cli golden)
   fqcheck_area_tests(${area})
 endforeach()

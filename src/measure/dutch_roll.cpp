@@ -142,10 +142,20 @@ DutchRollResult measure_impl(const Trace& trace, const DutchRollOptions& o) {
   std::size_t i_zeta = 0, i_omega = 0, i_prod = 0;
   double min_zeta = INFINITY, min_omega = INFINITY, min_prod = INFINITY;
   bool any_half = false;
-  for (std::size_t i = first; i < last; ++i) {
+  const bool swings = o.amplitude == TprAmplitude::peak_to_peak_swing;
+  if (swings && last - first < 2) {
+    return all_fail(reason::too_few_extrema,
+                    "peak-to-peak swings need 3 usable extrema after the input end", prov);
+  }
+  prov.notes.push_back(swings ? "TPR from successive peak-to-peak swings S_(i+1)/S_i"
+                              : "TPR from deviations about the reference |dX_(i+1)|/|dX_i| (eq 3-1)");
+  const std::size_t pair_end = swings ? last - 1 : last;
+  for (std::size_t i = first; i < pair_end; ++i) {
     const auto& a = ex.extrema[i];
     const auto& b = ex.extrema[i + 1];
-    const double tpr = std::abs(b.deviation) / std::abs(a.deviation);
+    const double tpr = swings ? std::abs(ex.extrema[i + 2].value - b.value) /
+                                    std::abs(b.value - a.value)
+                              : std::abs(b.deviation) / std::abs(a.deviation);
     const double zeta = damping_ratio_from_transient_peak_ratio(tpr);
     const bool half = i + 2 > last;
     const double period = half ? 2.0 * (b.time_s - a.time_s) : ex.extrema[i + 2].time_s - a.time_s;

@@ -205,3 +205,30 @@ TEST_CASE("dutch roll failure paths", "[dutch_roll]") {
     CHECK(r.damping_ratio.provenance.tables[0].columns[3] == "dx1_deg/s");
   }
 }
+
+TEST_CASE("peak-to-peak swings cancel a slowly varying offset that biases eq 3-1",
+          "[dutch_roll]") {
+  // x = e^{-sigma t} cos(omega_d t) + offset e^{-t/100}: the spiral-like residue of a
+  // fourth-order response. Half-cycle deviations about zero alternate in error; the swings
+  // do not (to first order in the offset's slope).
+  const double zeta = 0.02, wn = 0.9;
+  auto osc = test::damped_cosine(zeta, wn, 1.0, 1.0);
+  auto f = [&](double t) { return osc(t) + 0.05 * std::exp(-t / 107.0); };
+  auto tr = test::make_trace(0, 40, 100, {{"beta", "deg", f}});
+  DutchRollOptions o;
+  o.input_end_s = 0.5;
+  const auto about_zero = measure_dutch_roll(tr, o);
+  o.amplitude = TprAmplitude::peak_to_peak_swing;
+  const auto swings = measure_dutch_roll(tr, o);
+  REQUIRE(about_zero.damping_ratio.ok());
+  REQUIRE(swings.damping_ratio.ok());
+  const double error_about_zero = std::abs(about_zero.damping_ratio.value - zeta);
+  const double error_swings = std::abs(swings.damping_ratio.value - zeta);
+  CHECK(error_about_zero > 0.3 * zeta);  // strongly biased (least favourable pair)
+  CHECK(error_swings < 0.05 * zeta);
+  CHECK(error_swings < error_about_zero / 5.0);
+  CHECK(swings.natural_frequency.value == Approx(wn).epsilon(0.005));
+  // One pair fewer than extrema - 1: each pair needs three extrema.
+  CHECK(swings.damping_ratio.provenance.tables.front().rows.size() + 1 ==
+        about_zero.damping_ratio.provenance.tables.front().rows.size());
+}

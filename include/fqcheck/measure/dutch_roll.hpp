@@ -12,6 +12,12 @@
 //       zeta_i = -ln(TPR_i) / sqrt(pi^2 + ln^2 TPR_i)
 //   (exact for x = A e^{-sigma t} cos(omega_d t + phi); TPR > 1, a growing oscillation,
 //   gives zeta < 0).
+//   Alternative (open point 1), amplitude = peak_to_peak_swing: with the swings
+//   S_i = |X_{i+1} - X_i| between successive extrema, TPR_i = S_{i+1} / S_i. For a pure
+//   damped sinusoid it equals the half-cycle ratio; a slowly varying offset (the spiral and
+//   heading residue of a fourth-order response, an unknown trim) cancels to first order,
+//   where it biases the deviations of alternate extrema in opposite directions. Uses
+//   extrema i, i+1, i+2 per pair (one pair fewer).
 // * Damped period of pair i (open point 4): T_i = t_{i+2} - t_i, the time between the
 //   successive same-sign extrema starting at No. i. When extremum i+2 is not available
 //   (last pair), T_i = 2 (t_{i+1} - t_i), a half-period estimate, flagged in notes and in the
@@ -40,6 +46,8 @@
 
 namespace fqcheck::measure {
 
+enum class TprAmplitude { deviation_from_reference, peak_to_peak_swing };
+
 struct DutchRollOptions {
   std::string channel{channels::sideslip};  // angle or angular-rate channel
   double input_end_s = 0.0;                 // extrema at t <= this are discounted (thesis 2 s)
@@ -48,6 +56,7 @@ struct DutchRollOptions {
   // channel (deg for angles, deg/s for rates); 0 after a doublet
   double reference_level_canonical_unit = 0.0;
   double min_peak_fraction = 0.05;  // smallest |dX| used, fraction of the largest
+  TprAmplitude amplitude = TprAmplitude::deviation_from_reference;  // thesis eq 3-1
   ExtremumOptions extrema{};
 };
 

@@ -1,0 +1,76 @@
+#pragma once
+// `fqcheck check`: for every flight condition and configuration of a case, simulate the test
+// plan (the case's own plan if it has one, else the criteria's), measure each maneuver,
+// grade every requirement with the rule engine, and keep everything (traces, measurements
+// with provenance, verdicts) for the reports.
+//
+// Grading context per condition: the aircraft's Class, the condition's Flight Phase
+// Category, the Level asked for. T_d, zeta_d and tau_R for the maneuvers that need them come
+// from the configuration's rudder-doublet and aileron-pulse traces (evaluation/trace_metrics.hpp),
+// else from the eigenvalues; |phi/beta|_d from the eigenvector of the Dutch-roll mode.
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "fqcheck/criteria/criteria.hpp"
+#include "fqcheck/criteria/engine.hpp"
+#include "fqcheck/evaluation/trace_metrics.hpp"
+#include "fqcheck/io/case_file.hpp"
+#include "fqcheck/modal/modal_analysis.hpp"
+#include "fqcheck/sim/simulate.hpp"
+
+namespace fqcheck::evaluation {
+
+struct ManeuverResult {
+  ManeuverSpec spec;
+  ManeuverTiming timing;
+  SimulationResult simulation;
+  std::vector<measure::Measurement> measurements;  // standard set + what grading asked for
+};
+
+struct ConfigurationResult {
+  std::string id, name;
+  modal::ModalAnalysis modes;
+  MeasurementContext context;
+  std::vector<ManeuverResult> maneuvers;
+  std::vector<criteria::Verdict> verdicts;
+  bool gated = true;
+};
+
+struct ConditionResult {
+  FlightCondition condition;
+  std::vector<ConfigurationResult> configurations;
+};
+
+struct CaseResult {
+  CaseFile case_file;
+  std::vector<ConditionResult> conditions;
+};
+
+struct CheckOptions {
+  int level = 1;
+  std::vector<std::string> gate;  // configuration ids; empty = all
+  ParameterSet parameter_overrides;
+  SimulationOptions simulation;
+};
+
+struct CheckResult {
+  std::string criteria_file;
+  std::string criteria_spec, criteria_title;
+  std::string fqcheck_version;
+  int level = 1;
+  std::vector<CaseResult> cases;
+
+  // True when every verdict of every gated configuration is pass or not_applicable.
+  bool gated_pass() const;
+};
+
+CaseResult check_case(const CaseFile& c, const criteria::Criteria& criteria,
+                      const CheckOptions& options);
+
+// The roll-performance requirement for k at a Level (Tables IX / the thesis's 30 deg in 2 s),
+// or nullopt when the criteria have no row for the Class/Category.
+std::optional<criteria::RollPerformanceRequirement> roll_performance_for(
+    const criteria::Criteria& criteria, AircraftClass c, FlightPhaseCategory cat, int level);
+
+}  // namespace fqcheck::evaluation

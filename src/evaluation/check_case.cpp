@@ -1,0 +1,169 @@
+#include "fqcheck/evaluation/check_case.hpp"
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <cmath>
+#include <memory>
+
+#include "fqcheck/measure/metrics.hpp"
+
+namespace fqcheck::evaluation {
+
+namespace mm = fqcheck::measure;
+
+bool CheckResult::gated_pass() const {
+  for (const auto& c : cases) {
+    for (const auto& cond : c.conditions) {
+      for (const auto& cfg : cond.configurations) {
+        if (!cfg.gated) continue;
+        for (const auto& v : cfg.verdicts) {
+          if (!v.aggregate) continue;
+          if (v.status == criteria::VerdictStatus::fail ||
+              v.status == criteria::VerdictStatus::indeterminate) {
+            return false;
+          }
+        }
+      }
+    }
+  }
+  return true;
+}
+
+std::optional<criteria::RollPerformanceRequirement> roll_performance_for(
+    const criteria::Criteria& cr, AircraftClass c, FlightPhaseCategory cat, int level) {
+  criteria::Conditions at;
+  at.level = level;
+  at.aircraft_class = c;
+  at.category = cat;
+  if (const auto* row = criteria::select_roll_performance(cr.roll_performance, at)) {
+    return criteria::RollPerformanceRequirement{row->bank_deg, row->time_s};
+  }
+  return std::nullopt;
+}
+
+namespace {
+
+// T_d, zeta_d, tau_R for this configuration: trace first, eigenvalues as the fallback.
+MeasurementContext build_context(const std::vector<ManeuverResult>& maneuvers,
+                                 const modal::ModalAnalysis& modes) {
+  MeasurementContext ctx;
+  for (const auto& m : maneuvers) {
+    for (const auto& x : m.measurements) {
+      if (!x.ok() || !std::isfinite(x.value)) continue;
+      const std::string src = "trace: " + m.spec.id;
+      if (x.metric == mm::metric::dutch_roll_period && !ctx.dutch_roll_period_s) {
+        ctx.dutch_roll_period_s = ContextValue{x.value, src};
+      }
+      if (x.metric == mm::metric::dutch_roll_damping_ratio && !ctx.dutch_roll_damping_ratio) {
+        ctx.dutch_roll_damping_ratio = ContextValue{x.value, src};
+      }
+      if (x.metric == mm::metric::roll_mode_time_constant && !ctx.roll_mode_time_constant_s) {
+        ctx.roll_mode_time_constant_s = ContextValue{x.value, src};
+      }
+    }
+  }
+  if (const auto* dr = modal::find_mode(modes, modal::ModeKind::dutch_roll)) {
+    if (!ctx.dutch_roll_period_s && dr->period_s) {
+      ctx.dutch_roll_period_s = ContextValue{*dr->period_s, "eigenvalue of the Dutch-roll mode"};
+    }
+    if (!ctx.dutch_roll_damping_ratio && dr->damping_ratio) {
+      ctx.dutch_roll_damping_ratio =
+          ContextValue{*dr->damping_ratio, "eigenvalue of the Dutch-roll mode"};
+    }
+  }
+  if (const auto* roll = modal::find_mode(modes, modal::ModeKind::roll)) {
+    if (!ctx.roll_mode_time_constant_s && roll->time_constant_s) {
+      ctx.roll_mode_time_constant_s =
+          ContextValue{*roll->time_constant_s, "eigenvalue of the roll mode"};
+    }
+  }
+  return ctx;
+}
+
+mm::Measurement phi_beta_measurement(const modal::ModalAnalysis& modes) {
+  const auto* dr = modal::find_mode(modes, modal::ModeKind::dutch_roll);
+  if (!dr || !dr->phi_to_beta_ratio) {
+    return mm::Measurement::indeterminate(std::string(mm::metric::dutch_roll_bank_sideslip_ratio),
+                                          "1", "no Dutch-roll mode identified in the model");
+  }
+  mm::Provenance p;
+  p.definition = "|v_phi| / |v_beta| of the Dutch-roll right eigenvector (both in rad)";
+  p.source = "MIL-F-8785C 6.2.6 (|phi/beta|_d), 3.3.1.1";
+  p.parameters = {{"natural_frequency_rad_s", dr->natural_frequency_rad_s},
+                  {"eigenvalue_re_per_s", dr->real_part_per_s},
+                  {"eigenvalue_im_rad_s", dr->imaginary_part_rad_s}};
+  return mm::Measurement::measured(std::string(mm::metric::dutch_roll_bank_sideslip_ratio),
+                                   *dr->phi_to_beta_ratio, "1", std::move(p));
+}
+
+}  // namespace
+
+CaseResult check_case(const CaseFile& c, const criteria::Criteria& cr, const CheckOptions& opt) {
+  CaseResult out;
+  out.case_file = c;
+  const auto& plan = c.test_plan ? *c.test_plan : cr.test_plan;
+  for (const auto& cond : c.conditions) {
+    ConditionResult cres;
+    cres.condition = cond.condition;
+    criteria::GradingContext gctx;
+    gctx.aircraft_class = c.aircraft_class;
+    gctx.category = cond.condition.category;
+    gctx.level = opt.level;
+    const auto rp = roll_performance_for(cr, c.aircraft_class, cond.condition.category, opt.level);
+    for (const auto& cfg : c.configurations) {
+      ConfigurationResult r;
+      r.id = cfg.id;
+      r.name = cfg.name;
+      r.gated = opt.gate.empty() ||
+                std::find(opt.gate.begin(), opt.gate.end(), cfg.id) != opt.gate.end();
+      const auto system = build_system(c, cond.condition.id, cfg.id, opt.parameter_overrides);
+      r.modes = modal::analyze_modes(system.linear());
+      // 1. Simulate and take the standard measurements of each maneuver (doublet and pulse
+      //    first: they supply T_d, zeta_d, tau_R to the others).
+      for (const auto& m : plan) {
+        ManeuverResult mr;
+        mr.spec = m;
+        mr.simulation = simulate(system, m, opt.simulation);
+        mr.timing = maneuver_timing(m, mr.simulation.input_removed_s);
+        r.maneuvers.push_back(std::move(mr));
+      }
+      // One metric source per maneuver serves both the report's standard measurements and
+      // the grading, so that every number is taken once, the same way.
+      const MeasurementContext from_model = build_context({}, r.modes);
+      std::vector<std::unique_ptr<TraceMetricSource>> sources(r.maneuvers.size());
+      auto measure_standard = [&](std::size_t i, const MeasurementContext& ctx) {
+        auto& mr = r.maneuvers[i];
+        sources[i] = std::make_unique<TraceMetricSource>(mr.simulation.trace, mr.spec, mr.timing, ctx);
+        for (const auto& q : standard_queries(mr.spec.purpose, rp)) (void)sources[i]->measure(q);
+        mr.measurements = sources[i]->taken();
+      };
+      auto first_pass = [](ManeuverPurpose p) {
+        return p == ManeuverPurpose::dutch_roll || p == ManeuverPurpose::roll_mode;
+      };
+      for (std::size_t i = 0; i < r.maneuvers.size(); ++i) {
+        if (first_pass(r.maneuvers[i].spec.purpose)) measure_standard(i, from_model);
+      }
+      r.context = build_context(r.maneuvers, r.modes);
+      for (std::size_t i = 0; i < r.maneuvers.size(); ++i) {
+        if (!first_pass(r.maneuvers[i].spec.purpose)) measure_standard(i, r.context);
+      }
+      // 2. Grade: the engine asks for what each verdict needs.
+      std::vector<criteria::ManeuverInput> inputs;
+      for (std::size_t i = 0; i < r.maneuvers.size(); ++i) {
+        inputs.push_back({r.maneuvers[i].spec, sources[i].get()});
+      }
+      FixedMetricSource condition_source;
+      condition_source.set(phi_beta_measurement(r.modes));
+      r.verdicts = criteria::grade(cr, gctx, inputs, &condition_source);
+      for (std::size_t i = 0; i < r.maneuvers.size(); ++i) {
+        r.maneuvers[i].measurements = sources[i]->taken();
+      }
+      cres.configurations.push_back(std::move(r));
+    }
+    out.conditions.push_back(std::move(cres));
+  }
+  return out;
+}
+
+}  // namespace fqcheck::evaluation
