@@ -7,6 +7,7 @@
 #include <charconv>
 #include <cmath>
 #include <cstring>
+#include <deque>
 #include <fstream>
 #include <istream>
 #include <ostream>
@@ -301,7 +302,7 @@ class Parser {
   char delimiter_ = ',';
   bool trailing_empty_column_ = false;
   std::vector<Field> fields_;
-  std::vector<std::string> scratch_;
+  std::deque<std::string> scratch_;  // deque: growing it keeps earlier views valid
   std::size_t scratch_used_ = 0;
   bool have_time_ = false;
   double last_time_ = 0.0;

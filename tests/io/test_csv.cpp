@@ -305,6 +305,12 @@ TEST_CASE("csv: odd but valid input", "[io][csv]") {
   CHECK(big.rows() == 2);
   CHECK(big.columns[1].values[1] == 2.0);
   CHECK(big.comments.front().size() == 700000);
+  // Several escaped quoted fields on one line (regression: views into reallocated scratch
+  // storage, found by fuzz_csv under ASan).
+  const auto esc = parse("time_s,\"a\"\"1\",\"b\"\"2\",\"c\"\"3\",\"d\"\"4\",\"e\"\"5\"\n0,1,2,3,4,5\n");
+  REQUIRE(esc.columns.size() == 6);
+  CHECK(esc.columns[1].name == "a\"1");
+  CHECK(esc.columns[5].name == "e\"5");
   // Two time columns are ambiguous.
   const auto two = parse_error("time_s,t_ms\n0,1\n");
   CHECK(two.where().column == 8);
