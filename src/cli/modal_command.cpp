@@ -43,16 +43,16 @@ int run_modal(const ModalArgs& a) {
   if (cfgs.empty()) {
     for (const auto& x : c.configurations) cfgs.push_back(x.id);
   }
-  std::vector<ConfigurationModal> results;
+  std::vector<report::ConfigurationModal> results;
   for (const auto& cond : conds) {
-    for (const auto& cfg : cfgs) results.push_back(analyze_configuration(c, cond, cfg, overrides));
+    for (const auto& cfg : cfgs) results.push_back(report::analyze_configuration(c, cond, cfg, overrides));
   }
   if (a.json) {
-    std::cout << modal_to_json(c, results).dump(2) << "\n";
+    std::cout << report::modal_to_json(c, results).dump(2) << "\n";
   } else {
     std::cout << fmt::format("{} (Class {}), {}\n\n", c.aircraft_name,
                              aircraft_class_name(c.aircraft_class), c.path)
-              << format_modal_table(results);
+              << report::format_modal_table(results);
   }
   return 0;
 }

@@ -5,7 +5,7 @@
 #include <Eigen/Eigenvalues>
 #include <cmath>
 
-namespace fqcheck {
+namespace fqcheck::report {
 
 ConfigurationModal analyze_configuration(const CaseFile& c, std::string_view condition,
                                          std::string_view configuration,
@@ -141,4 +141,4 @@ nlohmann::json modal_to_json(const CaseFile& c, const std::vector<ConfigurationM
   return root;
 }
 
-}  // namespace fqcheck
+}  // namespace fqcheck::report

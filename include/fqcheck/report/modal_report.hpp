@@ -11,7 +11,7 @@
 #include "fqcheck/modal/modal_analysis.hpp"
 #include "fqcheck/modal/transfer_function.hpp"
 
-namespace fqcheck {
+namespace fqcheck::report {
 
 struct ConfigurationModal {
   std::string condition, configuration;
@@ -29,4 +29,4 @@ ConfigurationModal analyze_configuration(const CaseFile& c, std::string_view con
 std::string format_modal_table(const std::vector<ConfigurationModal>& results);
 nlohmann::json modal_to_json(const CaseFile& c, const std::vector<ConfigurationModal>& results);
 
-}  // namespace fqcheck
+}  // namespace fqcheck::report
