@@ -98,8 +98,8 @@ class Assembler {
       const Affine v = block_input(i);
       if (v.w.cwiseAbs().maxCoeff() > 0.0) {
         throw std::invalid_argument(fmt::format(
-            "saturation '{}': its input depends algebraically on a saturation output; insert a "
-            "dynamic block between them",
+            "algebraic loop through saturation '{}': its input depends algebraically on a "
+            "saturation output (direct feedthrough); insert a dynamic block",
             b.id));
       }
       s.saturations.push_back({b.id, b.lower, b.upper, v.x, v.u});
