@@ -41,6 +41,8 @@ int run(int argc, char** argv) {
   s->add_option("--csv", sim.csv, "output CSV file (default: standard output)");
   s->add_option("--rate", sim.sample_rate_hz, "sample rate, Hz (default 100)");
   s->add_option("--duration", sim.duration_s, "record length, s");
+  s->add_option("--start", sim.start_s,
+                "input start, s (a quiet lead-in, as in recorded data; the record is extended)");
   s->add_option("--integrator", sim.integrator, "odeint (default) or exact");
   s->add_option("--set", sim.parameters, "parameter override NAME=VALUE (repeatable)");
 

@@ -113,8 +113,4 @@ int run_check(const CheckArgs& a) {
   return pass ? 0 : 1;
 }
 
-int run_analyze(const AnalyzeArgs&) {
-  throw InputError({"", 0, 0, "analyze"}, "not implemented yet");
-}
-
 }  // namespace fqcheck::cli

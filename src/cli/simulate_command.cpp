@@ -23,6 +23,13 @@ int run_simulate(const SimulateArgs& a) {
   }
   if (!m) m = parse_maneuver_spec(a.maneuver);
   if (a.duration_s) m->duration_s = *a.duration_s;
+  if (a.start_s) {
+    if (!(*a.start_s >= 0.0) || !std::isfinite(*a.start_s)) {
+      throw InputError({"", 0, 0, "--start"}, "the input start must be a time >= 0 s");
+    }
+    m->start_s = *a.start_s;
+    if (!a.duration_s) m->duration_s += *a.start_s;
+  }
   SimulationOptions o;
   o.sample_rate_hz = a.sample_rate_hz;
   if (a.integrator == "exact") {

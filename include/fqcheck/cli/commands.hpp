@@ -22,6 +22,7 @@ struct SimulateArgs {
   std::optional<std::string> csv;  // file; stdout when absent
   double sample_rate_hz = 100.0;
   std::optional<double> duration_s;
+  std::optional<double> start_s;  // quiet lead-in before the input (recorded-data style)
   std::string integrator = "odeint";
 };
 int run_simulate(const SimulateArgs& a);

@@ -1,0 +1,116 @@
+#include <fmt/format.h>
+
+#include <filesystem>
+#include <iostream>
+
+#include "fqcheck/cli/commands.hpp"
+#include "fqcheck/criteria/loader.hpp"
+#include "fqcheck/evaluation/recorded.hpp"
+#include "fqcheck/io/atomic_file.hpp"
+#include "fqcheck/io/csv.hpp"
+#include "fqcheck/io/trace_description.hpp"
+#include "fqcheck/report/json_results.hpp"
+#include "fqcheck/report/junit.hpp"
+#include "fqcheck/report/markdown_report.hpp"
+
+#ifndef FQCHECK_VERSION
+#define FQCHECK_VERSION "unknown"
+#endif
+
+namespace fqcheck::cli {
+
+int run_analyze(const AnalyzeArgs& a) {
+  namespace fs = std::filesystem;
+  // Inputs first: nothing is written unless everything loads.
+  io::TraceDescription desc =
+      a.describe_file ? io::read_trace_description_file(*a.describe_file)
+                      : io::default_trace_description();
+  std::vector<io::ChannelMapOverride> maps;
+  for (const auto& m : a.maps) maps.push_back(io::parse_channel_map_override(m));
+  io::apply_channel_map_overrides(desc, maps);
+  const Trace trace = io::read_described_trace(desc, fs::path(a.trace_file));
+
+  evaluation::RecordedOptions opt;
+  if (a.maneuver) {
+    ManeuverKind k;
+    if (!parse_maneuver_kind(*a.maneuver, k)) {
+      throw InputError({"", 0, 0, "--maneuver"}, fmt::format("unknown maneuver kind '{}'", *a.maneuver));
+    }
+    opt.whole_trace_kind = k;
+  }
+  opt.described_segments = desc.segments;
+  std::optional<criteria::Criteria> cr;
+  if (a.criteria_file) {
+    if (!a.aircraft_class || !a.category) {
+      throw InputError({"", 0, 0, "--criteria"},
+                       "grading a recorded trace needs --class and --category");
+    }
+    cr = criteria::load_criteria(*a.criteria_file);
+  }
+  if (a.aircraft_class) {
+    auto c = parse_aircraft_class(*a.aircraft_class);
+    if (!c) throw InputError({"", 0, 0, "--class"}, fmt::format("unknown Class '{}'", *a.aircraft_class));
+    opt.aircraft_class = *c;
+  }
+  if (a.category) {
+    auto c = parse_category(*a.category);
+    if (!c) throw InputError({"", 0, 0, "--category"}, fmt::format("unknown Category '{}'", *a.category));
+    opt.category = *c;
+  }
+  opt.level = a.level.value_or(1);
+
+  auto analysis =
+      evaluation::analyze_recorded(trace, a.trace_file, cr ? &*cr : nullptr, opt);
+  evaluation::CheckResult result;
+  result.criteria_file = a.criteria_file.value_or("(none: measurements only)");
+  result.criteria_spec = cr ? cr->spec : "none";
+  result.criteria_title = cr ? cr->title : "measurements only";
+  result.fqcheck_version = FQCHECK_VERSION;
+  result.level = opt.level;
+  result.cases.push_back(analysis.result);
+
+  std::vector<std::pair<fs::path, std::string>> outputs;
+  if (a.out_dir) {
+    const auto dir = fs::path(*a.out_dir) / fs::path(a.trace_file).stem();
+    for (const auto& [name, text] : report::markdown_report(result, result.cases.front()).files) {
+      outputs.emplace_back(dir / name, text);
+    }
+  }
+  if (a.json_file) outputs.emplace_back(*a.json_file, report::check_result_to_json_text(result, 1));
+  if (a.junit_file) outputs.emplace_back(*a.junit_file, report::check_result_to_junit(result));
+  for (const auto& [path, text] : outputs) write_file_atomically(path, text);
+
+  if (!a.quiet) {
+    const auto& rep = analysis.conditioning;
+    std::cout << fmt::format("conditioning: {} samples, median dt {:.4g} s{}; {}\n", trace.size(),
+                             rep.sampling.median_dt_s,
+                             rep.resampled ? fmt::format(", resampled to {:.4g} s", rep.resampled_to_dt_s)
+                                           : std::string(),
+                             rep.filtered ? fmt::format("low-pass {:.3g} Hz ({})", rep.filter_cutoff_hz,
+                                                        rep.dutch_roll_frequency_source)
+                                          : std::string("not filtered"));
+    for (const auto& n : rep.notes) std::cout << "  note: " << n << "\n";
+    std::cout << flighttest::segmentation_summary(analysis.segmentation);
+    const auto& cfg = result.cases.front().conditions.front().configurations.front();
+    for (const auto& m : cfg.maneuvers) {
+      std::cout << fmt::format("{} ({}, {}):", m.spec.id, maneuver_kind_name(m.spec.kind),
+                               maneuver_purpose_name(m.spec.purpose));
+      for (const auto& x : m.measurements) {
+        std::cout << (x.ok() ? fmt::format(" {}={:.4g}", x.metric, x.value)
+                             : fmt::format(" {}=indeterminate", x.metric));
+      }
+      std::cout << "\n";
+    }
+    for (const auto& v : cfg.verdicts) {
+      if (v.aggregate) {
+        std::cout << fmt::format("{} {}: {}\n", v.paragraph, v.title,
+                                 criteria::verdict_status_name(v.status));
+      }
+    }
+    for (const auto& [path, text] : outputs) std::cout << "wrote " << path.string() << "\n";
+  }
+  if (!cr) return 0;
+  return result.gated_pass() ? 0 : 1;
+}
+
+}  // namespace fqcheck::cli
