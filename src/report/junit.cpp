@@ -1,0 +1,275 @@
+#include "fqcheck/report/junit.hpp"
+
+#include <fmt/format.h>
+
+#include <cmath>
+#include <cstdint>
+#include <filesystem>
+
+#include "fqcheck/report/json_results.hpp"
+
+namespace fqcheck::report {
+
+namespace {
+
+namespace ev = fqcheck::evaluation;
+namespace cr = fqcheck::criteria;
+
+// Decodes one UTF-8 sequence at s[i]; returns the code point and advances i, or returns
+// U+FFFD and advances one byte for an invalid sequence (overlong, surrogate, > U+10FFFF).
+char32_t decode_utf8(std::string_view s, std::size_t& i) {
+  const auto b0 = static_cast<unsigned char>(s[i]);
+  if (b0 < 0x80) {
+    ++i;
+    return b0;
+  }
+  int n = 0;
+  char32_t cp = 0;
+  if ((b0 & 0xE0) == 0xC0) {
+    n = 1;
+    cp = b0 & 0x1F;
+  } else if ((b0 & 0xF0) == 0xE0) {
+    n = 2;
+    cp = b0 & 0x0F;
+  } else if ((b0 & 0xF8) == 0xF0) {
+    n = 3;
+    cp = b0 & 0x07;
+  } else {
+    ++i;
+    return 0xFFFD;
+  }
+  if (i + static_cast<std::size_t>(n) >= s.size()) {  // truncated sequence
+    ++i;
+    return 0xFFFD;
+  }
+  for (int k = 1; k <= n; ++k) {
+    const auto b = static_cast<unsigned char>(s[i + k]);
+    if ((b & 0xC0) != 0x80) {
+      ++i;
+      return 0xFFFD;
+    }
+    cp = (cp << 6) | (b & 0x3F);
+  }
+  static constexpr char32_t min_for_length[] = {0, 0x80, 0x800, 0x10000};
+  if (cp < min_for_length[n] || cp > 0x10FFFF || (cp >= 0xD800 && cp <= 0xDFFF)) {
+    ++i;
+    return 0xFFFD;
+  }
+  i += static_cast<std::size_t>(n) + 1;
+  return cp;
+}
+
+void append_utf8(std::string& out, char32_t cp) {
+  if (cp < 0x80) {
+    out += static_cast<char>(cp);
+  } else if (cp < 0x800) {
+    out += static_cast<char>(0xC0 | (cp >> 6));
+    out += static_cast<char>(0x80 | (cp & 0x3F));
+  } else if (cp < 0x10000) {
+    out += static_cast<char>(0xE0 | (cp >> 12));
+    out += static_cast<char>(0x80 | ((cp >> 6) & 0x3F));
+    out += static_cast<char>(0x80 | (cp & 0x3F));
+  } else {
+    out += static_cast<char>(0xF0 | (cp >> 18));
+    out += static_cast<char>(0x80 | ((cp >> 12) & 0x3F));
+    out += static_cast<char>(0x80 | ((cp >> 6) & 0x3F));
+    out += static_cast<char>(0x80 | (cp & 0x3F));
+  }
+}
+
+// XML 1.0 Char: #x9 | #xA | #xD | [#x20-#xD7FF] | [#xE000-#xFFFD] | [#x10000-#x10FFFF]
+bool xml_char(char32_t c) {
+  return c == 0x9 || c == 0xA || c == 0xD || (c >= 0x20 && c <= 0xD7FF) ||
+         (c >= 0xE000 && c <= 0xFFFD) || (c >= 0x10000 && c <= 0x10FFFF);
+}
+
+std::string num(double x) {
+  if (std::isnan(x)) return "nan";
+  if (std::isinf(x)) return x > 0 ? "inf" : "-inf";
+  return fmt::format("{:.6g}", x);
+}
+
+std::string case_label(const CaseFile& c) {
+  const std::string stem = std::filesystem::path(c.path).stem().string();
+  if (!stem.empty()) return stem;
+  return c.aircraft_name.empty() ? std::string("case") : c.aircraft_name;
+}
+
+struct Counts {
+  int tests = 0, failures = 0, errors = 0, skipped = 0;
+  void add(const Counts& o) {
+    tests += o.tests;
+    failures += o.failures;
+    errors += o.errors;
+    skipped += o.skipped;
+  }
+  std::string attributes() const {
+    return fmt::format(R"(tests="{}" failures="{}" errors="{}" skipped="{}")", tests, failures,
+                       errors, skipped);
+  }
+};
+
+std::string attr(std::string_view s) {
+  return xml_escape(s, true);
+}
+std::string text(std::string_view s) {
+  return xml_escape(s, false);
+}
+
+std::string property(std::string_view name, std::string_view value) {
+  return fmt::format("      <property name=\"{}\" value=\"{}\"/>\n", attr(name), attr(value));
+}
+
+// One line: value, comparator, limit, margin, paragraph, Level, maneuver of the worst verdict.
+std::string outcome_line(const cr::Verdict& v, const std::string& maneuver) {
+  // Unit suffix: none for dimensionless ("1") values.
+  const std::string u = (v.unit.empty() || v.unit == "1") ? std::string() : " " + v.unit;
+  std::string s = fmt::format(
+      "{} {}: {} = {}{}, required {} {}{}, margin {}{}", v.spec, v.paragraph, v.metric,
+      num(v.value), u, cr::comparator_symbol(v.comparator), num(v.limit), u, num(v.margin), u);
+  s += fmt::format("; Level {} evaluated", v.level_evaluated);
+  s += v.level_achieved ? fmt::format(", Level {} achieved", *v.level_achieved)
+                        : std::string(", no Level achieved");
+  s += fmt::format("; Class {}, Category {}", aircraft_class_name(v.aircraft_class),
+                   category_name(v.category));
+  if (!maneuver.empty()) s += "; maneuver " + maneuver;
+  return s;
+}
+
+std::string details(const cr::Verdict& v, const std::string& maneuver) {
+  std::string s = outcome_line(v, maneuver) + "\n";
+  if (!v.limit_description.empty()) s += "limit: " + v.limit_description + "\n";
+  for (const auto& c : v.checks) {
+    s += fmt::format("check {}: {} {} {} {} {} (margin {}) {}{}\n", c.name, c.metric, num(c.value),
+                     c.unit, cr::comparator_symbol(c.comparator), num(c.limit), num(c.margin),
+                     c.passed ? "passed" : "failed", c.decides ? "" : " (information)");
+  }
+  for (const auto& n : v.notes) s += "note: " + n + "\n";
+  if (!v.reason.empty()) s += "reason: " + v.reason + "\n";
+  return s;
+}
+
+std::string testcase(const ev::ConfigurationResult& cfg, const cr::Verdict& v, Counts& counts) {
+  ++counts.tests;
+  const bool gated = cfg.gated;
+  const std::string maneuver = v.aggregate ? governing_maneuver_id(cfg, v) : v.maneuver_id;
+  const std::string name = v.title.empty() ? v.requirement_id : v.title;
+  std::string out = fmt::format("    <testcase classname=\"{}\" name=\"{}\"",
+                                attr(v.spec + " " + v.paragraph), attr(name));
+  const std::string status(cr::verdict_status_name(v.status));
+  if (!gated) {
+    ++counts.skipped;
+    out += fmt::format(">\n      <skipped message=\"not gated\">{}</skipped>\n    </testcase>\n",
+                       text("status if gated: " + status + "\n" + details(v, maneuver)));
+    return out;
+  }
+  switch (v.status) {
+    case cr::VerdictStatus::pass:
+      out += "/>\n";
+      break;
+    case cr::VerdictStatus::fail:
+      ++counts.failures;
+      out += fmt::format(
+          ">\n      <failure type=\"fail\" message=\"{}\">{}</failure>\n    </testcase>\n",
+          attr(outcome_line(v, maneuver)), text(details(v, maneuver)));
+      break;
+    case cr::VerdictStatus::indeterminate:
+      ++counts.errors;
+      out += fmt::format(
+          ">\n      <error type=\"indeterminate\" message=\"{}\">{}</error>\n    </testcase>\n",
+          attr("indeterminate: " + v.reason), text(details(v, maneuver)));
+      break;
+    case cr::VerdictStatus::not_applicable:
+      ++counts.skipped;
+      out += fmt::format(">\n      <skipped message=\"{}\">{}</skipped>\n    </testcase>\n",
+                         attr("not applicable: " + v.reason), text(details(v, maneuver)));
+      break;
+  }
+  return out;
+}
+
+}  // namespace
+
+std::string xml_escape(std::string_view s, bool attribute) {
+  std::string out;
+  out.reserve(s.size());
+  std::size_t i = 0;
+  while (i < s.size()) {
+    const char32_t c = decode_utf8(s, i);
+    switch (c) {
+      case '&':
+        out += "&amp;";
+        continue;
+      case '<':
+        out += "&lt;";
+        continue;
+      case '>':
+        out += "&gt;";
+        continue;
+      case '"':
+        out += "&quot;";
+        continue;
+      case '\'':
+        out += "&apos;";
+        continue;
+      case '\t':
+        out += attribute ? "&#9;" : "\t";
+        continue;
+      case '\n':
+        out += attribute ? "&#10;" : "\n";
+        continue;
+      case '\r':
+        out += "&#13;";
+        continue;  // a literal CR would be normalised away
+      default:
+        break;
+    }
+    if (xml_char(c)) {
+      append_utf8(out, c);
+    } else {
+      out += fmt::format("\\u{:04X}", static_cast<std::uint32_t>(c));
+    }
+  }
+  return out;
+}
+
+std::string check_result_to_junit(const ev::CheckResult& r) {
+  Counts total;
+  std::string suites;
+  for (const auto& c : r.cases) {
+    const std::string label = case_label(c.case_file);
+    for (const auto& cond : c.conditions) {
+      for (const auto& cfg : cond.configurations) {
+        Counts counts;
+        std::string cases;
+        for (const auto& v : cfg.verdicts) {
+          if (v.aggregate) cases += testcase(cfg, v, counts);
+        }
+        std::string props = "    <properties>\n";
+        props += property("criteria", r.criteria_file);
+        props += property("spec", r.criteria_spec);
+        props += property("level", std::to_string(r.level));
+        props += property("class", aircraft_class_name(c.case_file.aircraft_class));
+        props += property("category", category_name(cond.condition.category));
+        props += property("condition", cond.condition.name);
+        props += property("configuration", cfg.name);
+        props += property("gated", cfg.gated ? "true" : "false");
+        props += "    </properties>\n";
+        suites += fmt::format("  <testsuite name=\"{}\" {}>\n{}{}  </testsuite>\n",
+                              attr(label + "/" + cond.condition.id + "/" + cfg.id),
+                              counts.attributes(), props, cases);
+        total.add(counts);
+      }
+    }
+  }
+  std::string out = "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n";
+  out += fmt::format(
+      "<testsuites name=\"{}\" {}>\n",
+      attr(r.criteria_spec.empty() ? std::string("fqcheck") : "fqcheck " + r.criteria_spec),
+      total.attributes());
+  out += suites;
+  out += "</testsuites>\n";
+  return out;
+}
+
+}  // namespace fqcheck::report
