@@ -149,11 +149,26 @@ std::string details(const cr::Verdict& v, const std::string& maneuver) {
   return s;
 }
 
+// Testcase name: the requirement title (its id if untitled); "<title> (<id>)" when two
+// requirements of the configuration share spec, paragraph and title.
+std::string testcase_name(const ev::ConfigurationResult& cfg, const cr::Verdict& v) {
+  const auto base = [](const cr::Verdict& x) {
+    return x.title.empty() ? x.requirement_id : x.title;
+  };
+  for (const auto& o : cfg.verdicts) {
+    if (o.aggregate && o.requirement_id != v.requirement_id && o.spec == v.spec &&
+        o.paragraph == v.paragraph && base(o) == base(v)) {
+      return base(v) + " (" + v.requirement_id + ")";
+    }
+  }
+  return base(v);
+}
+
 std::string testcase(const ev::ConfigurationResult& cfg, const cr::Verdict& v, Counts& counts) {
   ++counts.tests;
   const bool gated = cfg.gated;
   const std::string maneuver = v.aggregate ? governing_maneuver_id(cfg, v) : v.maneuver_id;
-  const std::string name = v.title.empty() ? v.requirement_id : v.title;
+  const std::string name = testcase_name(cfg, v);
   std::string out = fmt::format("    <testcase classname=\"{}\" name=\"{}\"",
                                 attr(v.spec + " " + v.paragraph), attr(name));
   const std::string status(cr::verdict_status_name(v.status));

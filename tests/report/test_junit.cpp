@@ -141,3 +141,24 @@ TEST_CASE("JUnit: an empty result is a well-formed empty report", "[report][juni
   INFO(out);
   CHECK(rc == 0);
 }
+
+TEST_CASE("JUnit: requirements sharing paragraph and title get distinct testcase names",
+          "[report][junit]") {
+  auto r = sample_check_result();
+  auto& cfg = r.cases[0].conditions[0].configurations[0];
+  auto twin = cfg.verdicts.back();  // 3.3.2.4, aggregate, not applicable
+  twin.requirement_id = "8785C-3.3.2.4-proverse";
+  cfg.verdicts.push_back(twin);
+  const auto xml = report::check_result_to_junit(r);
+  CHECK(xml.find(R"x(name="Sideslip excursions (8785C-3.3.2.4)")x") != std::string::npos);
+  CHECK(xml.find(R"x(name="Sideslip excursions (8785C-3.3.2.4-proverse)")x") != std::string::npos);
+  CHECK(xml.find(R"(name="Spiral stability")") != std::string::npos);  // unique: unchanged
+  CHECK(tag_containing(xml, "name=\"mc135/cruise1/sas\"").find(R"(tests="6")") !=
+        std::string::npos);
+}
+
+TEST_CASE("JUnit: the well-formedness check itself rejects broken XML", "[report][junit]") {
+  std::string out;
+  CHECK(xmllint("<testsuites><testsuite></testsuites>\n", out) != 0);
+  CHECK(xmllint("<a b=\"x < y\"/>\n", out) != 0);  // what unescaped text would produce
+}

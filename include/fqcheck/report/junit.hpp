@@ -7,6 +7,8 @@
 //       <testcase classname="<spec> <paragraph>" name="<requirement title>"> ... one per
 //       requirement aggregate verdict (file order)
 //
+// Testcase name: the requirement title, "<title> (<requirement id>)" when two requirements of
+// the configuration share spec, paragraph and title.
 // <case> is the case file's stem (cases/mc135.toml -> "mc135"), else the aircraft name.
 // Status mapping:
 //   pass            empty testcase
