@@ -8,11 +8,8 @@
 #include "fqcheck/evaluation/check_case.hpp"
 #include "fqcheck/io/atomic_file.hpp"
 #include "fqcheck/report/markdown_report.hpp"
-#if __has_include("fqcheck/report/json_results.hpp")
 #include "fqcheck/report/json_results.hpp"
 #include "fqcheck/report/junit.hpp"
-#define FQCHECK_HAVE_RESULT_WRITERS 1
-#endif
 
 #ifndef FQCHECK_VERSION
 #define FQCHECK_VERSION "unknown"
@@ -91,14 +88,8 @@ int run_check(const CheckArgs& a) {
       }
     }
   }
-#ifdef FQCHECK_HAVE_RESULT_WRITERS
-  if (a.json_file) outputs.emplace_back(*a.json_file, report::check_result_to_json(result).dump(1) + "\n");
+  if (a.json_file) outputs.emplace_back(*a.json_file, report::check_result_to_json_text(result, 1));
   if (a.junit_file) outputs.emplace_back(*a.junit_file, report::check_result_to_junit(result));
-#else
-  if (a.json_file || a.junit_file) {
-    throw InputError({"", 0, 0, "--json"}, "JSON/JUnit output not built in this version");
-  }
-#endif
   for (const auto& [path, text] : outputs) write_file_atomically(path, text);
 
   if (!a.quiet) {

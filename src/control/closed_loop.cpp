@@ -81,7 +81,7 @@ class Assembler {
       Affine surf = surface(j);
       s.A.topRows(na) += af_.B.col(j) * surf.x;
       s.B.topRows(na) += af_.B.col(j) * surf.u;
-      s.W.topRows(na) += af_.B.col(j) * surf.w;
+      if (m_ > 0) s.W.topRows(na) += af_.B.col(j) * surf.w;  // (no blocks of an empty matrix)
     }
     for (const auto& [i, r] : real_) {
       const Affine in = block_input(i);
@@ -89,7 +89,7 @@ class Assembler {
       s.A.block(o, o, k, k) += r.A;
       s.A.middleRows(o, k) += r.B * in.x;
       s.B.middleRows(o, k) += r.B * in.u;
-      s.W.middleRows(o, k) += r.B * in.w;
+      if (m_ > 0) s.W.middleRows(o, k) += r.B * in.w;
     }
     // Saturations.
     for (const auto& [i, k] : sat_index_) {
@@ -134,7 +134,7 @@ class Assembler {
       s.outputs.push_back(outs[k].first);
       s.C.row(k) = outs[k].second.x;
       s.D.row(k) = outs[k].second.u;
-      s.V.row(k) = outs[k].second.w;
+      if (m_ > 0) s.V.row(k) = outs[k].second.w;
     }
     return s;
   }

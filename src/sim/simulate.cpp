@@ -31,6 +31,8 @@ constexpr double kEventTimeTolerance = 1e-10;
 struct Dynamics {
   Mat M;
   Vec c;
+  Mat Cy;  // outputs y = Cy x + cy in this regime with this input
+  Vec cy;
 };
 
 class Plant {
@@ -38,15 +40,19 @@ class Plant {
   explicit Plant(const ClosedLoopSystem& s) : s_(s) {}
 
   Dynamics dynamics(const std::vector<int>& regime, const Vec& u) const {
-    Dynamics d{s_.A, s_.B * u};
+    Dynamics d{s_.A, s_.B * u, s_.C, s_.D * u};
     for (std::size_t i = 0; i < regime.size(); ++i) {
       const auto k = static_cast<Eigen::Index>(i);
       const auto& sat = s_.saturations[i];
       if (regime[i] == 0) {
         d.M += s_.W.col(k) * sat.input_state;
         d.c += s_.W.col(k) * sat.input_pilot.dot(u);
+        d.Cy += s_.V.col(k) * sat.input_state;
+        d.cy += s_.V.col(k) * sat.input_pilot.dot(u);
       } else {
-        d.c += s_.W.col(k) * (regime[i] > 0 ? sat.upper : sat.lower);
+        const double limit = regime[i] > 0 ? sat.upper : sat.lower;
+        d.c += s_.W.col(k) * limit;
+        d.cy += s_.V.col(k) * limit;
       }
     }
     return d;
@@ -103,31 +109,16 @@ struct EventSet {
   Eigen::Index phi_index = 3;
   double phi0 = 0.0, stop_change = 0.0;
 
-  // Largest positive event value index, -1 none; fills values.
-  std::vector<double> values(const Vec& x) const {
-    std::vector<double> g;
+  bool any(const Vec& x) const {
     for (std::size_t i = 0; i < regime.size(); ++i) {
       const auto& sat = plant->system().saturations[i];
       const double v = plant->saturation_input(i, x, u);
-      if (regime[i] == 0) {
-        g.push_back(v - sat.upper);
-        g.push_back(sat.lower - v);
-      } else if (regime[i] > 0) {
-        g.push_back(sat.upper - v);
-        g.push_back(-1.0);
-      } else {
-        g.push_back(v - sat.lower);
-        g.push_back(-1.0);
+      if (regime[i] == 0 ? (v > sat.upper || v < sat.lower)
+                         : regime[i] > 0 ? v < sat.upper : v > sat.lower) {
+        return true;
       }
     }
-    if (stop_rule) g.push_back(std::abs(x(phi_index) - phi0) - stop_change);
-    return g;
-  }
-  bool any(const Vec& x) const {
-    for (double v : values(x)) {
-      if (v > 0.0) return true;
-    }
-    return false;
+    return stop_rule && std::abs(x(phi_index) - phi0) - stop_change > 0.0;
   }
 };
 
@@ -151,7 +142,7 @@ struct Recorder {
   std::size_t n_samples = 0;
   std::size_t next = 0;
   std::vector<double> time;
-  std::vector<Vec> y;
+  Mat y;  // outputs x samples
   double sample_time(std::size_t k) const { return static_cast<double>(k) / rate; }
 };
 
@@ -168,14 +159,12 @@ class Propagator {
  public:
   virtual ~Propagator() = default;
   virtual IntervalResult run(const Dynamics& d, const EventSet& ev, double t0, const Vec& x0,
-                             double t_end, bool final_interval, Recorder& rec,
-                             const std::vector<int>& regime, const Vec& u) = 0;
+                             double t_end, bool final_interval, Recorder& rec) = 0;
   std::size_t steps = 0;
 
  protected:
-  static void record(Recorder& rec, const Plant& plant, const std::vector<int>& regime,
-                     const Vec& u, double t_from, double t_to, bool inclusive,
-                     const std::function<Vec(double)>& state_at) {
+  static void record(Recorder& rec, const Dynamics& d, double t_from, double t_to,
+                     bool inclusive, const std::function<Vec(double)>& state_at) {
     while (rec.next < rec.n_samples) {
       const double ts = rec.sample_time(rec.next);
       if (ts < t_from - 1e-9) {
@@ -185,7 +174,8 @@ class Propagator {
       const bool inside = inclusive ? ts <= t_to + 1e-9 : ts < t_to - 1e-9;
       if (!inside) break;
       rec.time.push_back(ts);
-      rec.y.push_back(plant.outputs(regime, state_at(std::min(std::max(ts, t_from), t_to)), u));
+      rec.y.col(static_cast<Eigen::Index>(rec.time.size() - 1)).noalias() =
+          d.Cy * state_at(std::min(std::max(ts, t_from), t_to)) + d.cy;
       ++rec.next;
     }
   }
@@ -196,8 +186,7 @@ class OdeintPropagator : public Propagator {
   OdeintPropagator(const Plant& plant, const SimulationOptions& o) : plant_(plant), opt_(o) {}
 
   IntervalResult run(const Dynamics& d, const EventSet& ev, double t0, const Vec& x0,
-                     double t_end, bool final_interval, Recorder& rec,
-                     const std::vector<int>& regime, const Vec& u) override {
+                     double t_end, bool final_interval, Recorder& rec) override {
     namespace ode = boost::numeric::odeint;
     using State = std::vector<double>;
     const auto n = x0.size();
@@ -225,12 +214,12 @@ class OdeintPropagator : public Propagator {
       const Vec xb = state_at(tb);
       if (ev.any(xb)) {
         const double te = locate_event(ev, ta, tb, state_at);
-        record(rec, plant_, regime, u, ta, te, false, state_at);
+        record(rec, d, ta, te, false, state_at);
         res = {te, state_at(te), true};
         return res;
       }
       const bool done = t_new >= t_end - 1e-12;
-      record(rec, plant_, regime, u, ta, tb, done && final_interval, state_at);
+      record(rec, d, ta, tb, done && final_interval, state_at);
       if (done) {
         res = {t_end, state_at(t_end), false};
         return res;
@@ -249,8 +238,7 @@ class ExactPropagator : public Propagator {
   ExactPropagator(const Plant& plant, const SimulationOptions& o) : plant_(plant), opt_(o) {}
 
   IntervalResult run(const Dynamics& d, const EventSet& ev, double t0, const Vec& x0,
-                     double t_end, bool final_interval, Recorder& rec,
-                     const std::vector<int>& regime, const Vec& u) override {
+                     double t_end, bool final_interval, Recorder& rec) override {
     const auto n = x0.size();
     // Augmented matrix [[M, c], [0, 0]]: its exponential gives x(h) = E11 x0 + E12.
     Mat Aug = Mat::Zero(n + 1, n + 1);
@@ -283,12 +271,12 @@ class ExactPropagator : public Propagator {
       };
       if (ev.any(xb)) {
         const double te = locate_event(ev, ta, tb, state_at);
-        record(rec, plant_, regime, u, ta, te, false, state_at);
+        record(rec, d, ta, te, false, state_at);
         res = {te, state_at(te), true};
         return res;
       }
       const bool done = tb >= t_end - 1e-12;
-      record(rec, plant_, regime, u, ta, tb, done && final_interval, state_at);
+      record(rec, d, ta, tb, done && final_interval, state_at);
       if (done) {
         res = {t_end, xb, false};
         return res;
@@ -347,7 +335,7 @@ SimulationResult simulate(const ClosedLoopSystem& system, const ManeuverSpec& m,
   rec.n_samples =
       static_cast<std::size_t>(std::floor(m.duration_s * options.sample_rate_hz + 1e-9)) + 1;
   rec.time.reserve(rec.n_samples);
-  rec.y.reserve(rec.n_samples);
+  rec.y.resize(system.C.rows(), static_cast<Eigen::Index>(rec.n_samples));
   std::unique_ptr<Propagator> prop;
   if (options.integrator == Integrator::odeint_dopri5) {
     prop = std::make_unique<OdeintPropagator>(plant, options);
@@ -385,7 +373,8 @@ SimulationResult simulate(const ClosedLoopSystem& system, const ManeuverSpec& m,
       // Final sample exactly at the end, if not yet recorded.
       while (rec.next < rec.n_samples) {
         rec.time.push_back(rec.sample_time(rec.next));
-        rec.y.push_back(plant.outputs(regime, x, u));
+        const auto d = plant.dynamics(regime, u);
+        rec.y.col(static_cast<Eigen::Index>(rec.time.size() - 1)).noalias() = d.Cy * x + d.cy;
         ++rec.next;
       }
       break;
@@ -400,7 +389,7 @@ SimulationResult simulate(const ClosedLoopSystem& system, const ManeuverSpec& m,
     }
     const auto dyn = plant.dynamics(regime, u);
     const bool final_interval = t_end >= T - 1e-12;
-    auto r = prop->run(dyn, ev, t, x, t_end, final_interval, rec, regime, u);
+    auto r = prop->run(dyn, ev, t, x, t_end, final_interval, rec);
     x = r.x;
     t = r.t;
     if (r.fired && ev.stop_rule &&
@@ -430,8 +419,10 @@ SimulationResult simulate(const ClosedLoopSystem& system, const ManeuverSpec& m,
     std::string unit;
     const double f = to_trace_factor(system.outputs[k].unit, unit);
     Channel c{system.outputs[k].name, unit, {}};
-    c.values.reserve(rec.y.size());
-    for (const auto& y : rec.y) c.values.push_back(f * y(static_cast<Eigen::Index>(k)));
+    c.values.resize(rec.time.size());
+    for (std::size_t j = 0; j < rec.time.size(); ++j) {
+      c.values[j] = f * rec.y(static_cast<Eigen::Index>(k), static_cast<Eigen::Index>(j));
+    }
     if (c.name == "phi") {
       for (auto& v : c.values) v += phi_offset_rad * deg_per_rad;
     }

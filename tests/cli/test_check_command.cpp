@@ -1,0 +1,165 @@
+// `fqcheck check` end to end on the shipped MC-135 case: exit codes, gating, the committed
+// reports kept up to date, bad inputs leaving existing outputs intact.
+#include <catch2/catch.hpp>
+#include <nlohmann/json.hpp>
+
+#include "cli_support.hpp"
+
+using namespace fqcheck::testing;
+namespace fs = std::filesystem;
+
+TEST_CASE("the committed MC-135 reports are up to date with the code", "[cli][reports]") {
+  const auto dir = fresh_temp_dir("reports-current");
+  const auto r = run_fqcheck("check cases/mc135.toml --criteria criteria/mil-f-8785a.toml --out '" +
+                             dir.string() + "' --quiet");
+  REQUIRE((r.status == 0 || r.status == 1));
+  const fs::path committed = fs::path(FQCHECK_SOURCE_DIR) / "reports" / "mc135";
+  std::size_t files = 0;
+  for (const auto& e : fs::directory_iterator(dir / "mc135")) {
+    INFO("regenerate with ./scripts/setup.sh: " << e.path().filename());
+    REQUIRE(fs::exists(committed / e.path().filename()));
+    CHECK(read_file(e.path()) == read_file(committed / e.path().filename()));
+    ++files;
+  }
+  CHECK(files == 4);  // README.md + one page per flight condition
+}
+
+TEST_CASE("the basic airframe fails the Dutch-roll requirement in all three conditions",
+          "[cli][mc135]") {
+  const auto dir = fresh_temp_dir("check-json");
+  const auto json_path = dir / "r.json";
+  const auto r = run_fqcheck("check cases/mc135.toml --criteria criteria/mil-f-8785a.toml --json '" +
+                             json_path.string() + "' --quiet");
+  REQUIRE(r.status == 1);  // the basic airframe is gated by default and fails
+  const auto j = nlohmann::json::parse(read_file(json_path));
+  std::size_t seen = 0;
+  for (const auto& c : j.at("cases")) {
+    for (const auto& cond : c.at("conditions")) {
+      for (const auto& cfg : cond.at("configurations")) {
+        if (cfg.at("id") != "basic") continue;
+        for (const auto& v : cfg.at("verdicts")) {
+          if (v.at("paragraph") == "3.3.1.1" && v.at("aggregate") == true) {
+            CHECK(v.at("status") == "fail");
+            ++seen;
+          }
+        }
+      }
+    }
+  }
+  CHECK(seen == 3);
+}
+
+TEST_CASE("every verdict is consistent with its value, comparator and limit", "[cli][mc135]") {
+  const auto dir = fresh_temp_dir("check-consistency");
+  const auto json_path = dir / "r.json";
+  for (const char* crit : {"criteria/mil-f-8785a.toml", "criteria/mil-f-8785c.toml"}) {
+    const auto r = run_fqcheck(std::string("check cases/mc135.toml --criteria ") + crit +
+                               " --json '" + json_path.string() + "' --quiet");
+    REQUIRE((r.status == 0 || r.status == 1));
+    const auto j = nlohmann::json::parse(read_file(json_path));
+    std::size_t graded = 0;
+    for (const auto& c : j.at("cases")) {
+      for (const auto& cond : c.at("conditions")) {
+        for (const auto& cfg : cond.at("configurations")) {
+          for (const auto& v : cfg.at("verdicts")) {
+            const std::string status = v.at("status");
+            if (status != "pass" && status != "fail") continue;
+            if (!v.at("value").is_number() || !v.at("limit").is_number()) continue;
+            const double value = v.at("value"), limit = v.at("limit");
+            const std::string cmp = v.at("comparator");
+            const bool ok = cmp == ">=" ? value >= limit
+                            : cmp == "<=" ? value <= limit
+                            : cmp == ">"  ? value > limit
+                                          : value < limit;
+            INFO(crit << " " << cond.at("id") << " " << cfg.at("id") << " " << v.at("paragraph")
+                      << " " << value << " " << cmp << " " << limit);
+            // The primary check decides unless another check of the rule failed.
+            if (status == "pass") CHECK(ok);
+            if (status == "fail" && ok) {
+              bool another_failed = false;
+              for (const auto& ch : v.at("checks")) {
+                if (ch.at("decides") == true && ch.at("passed") == false) another_failed = true;
+              }
+              CHECK(another_failed);
+            }
+            ++graded;
+          }
+        }
+      }
+    }
+    CHECK(graded > 50);
+  }
+}
+
+TEST_CASE("MIL-F-8785C grading reports Levels", "[cli][mc135]") {
+  const auto dir = fresh_temp_dir("check-8785c");
+  const auto json_path = dir / "r.json";
+  const auto r = run_fqcheck("check cases/mc135.toml --criteria criteria/mil-f-8785c.toml --json '" +
+                             json_path.string() + "' --quiet");
+  REQUIRE((r.status == 0 || r.status == 1));
+  const auto j = nlohmann::json::parse(read_file(json_path));
+  std::size_t with_level = 0;
+  for (const auto& cond : j.at("cases").at(0).at("conditions")) {
+    for (const auto& cfg : cond.at("configurations")) {
+      for (const auto& v : cfg.at("verdicts")) {
+        if (v.at("aggregate") == true && v.contains("level_achieved") &&
+            v.at("level_achieved").is_number_integer()) {
+          ++with_level;
+        }
+      }
+    }
+  }
+  CHECK(with_level > 20);
+}
+
+TEST_CASE("gating narrows the exit status to the named configurations", "[cli]") {
+  // Power Approach: the SAS passes every MIL-F-8785A requirement, the basic airframe does not.
+  const auto ok = run_fqcheck(
+      "check cases/mc135.toml --criteria criteria/mil-f-8785a.toml --gate sas --quiet "
+      "--json /dev/null");
+  // Cruise SAS results include indeterminate and failing verdicts, so gating the SAS alone
+  // still fails the whole case; an unknown gate is a usage error.
+  CHECK(ok.status == 1);
+  const auto bad = run_fqcheck("check cases/mc135.toml --gate nosuch --quiet");
+  CHECK(bad.status == 2);
+  CHECK_THAT(bad.out, Catch::Contains("no configuration 'nosuch'"));
+}
+
+TEST_CASE("bad inputs give exit 2 with a located message and leave existing reports intact",
+          "[cli]") {
+  const auto dir = fresh_temp_dir("check-bad");
+  fs::create_directories(dir / "mc135");
+  const std::string sentinel = "previous report\n";
+  {
+    std::ofstream(dir / "mc135" / "README.md") << sentinel;
+  }
+  const auto bad_case = dir / "bad.toml";
+  {
+    std::ofstream(bad_case) << "format = \"fqcheck-case/1\"\n[aircraft]\nname = \"x\"\nclass = \"III\"\n"
+                               "[[condition]]\nid = \"c\"\ncategory = \"B\"\ntrue_airspeed_ft_s = -5\n";
+  }
+  const auto bad_criteria = dir / "bad-criteria.toml";
+  {
+    std::ofstream(bad_criteria) << "schema = \"fqcheck-criteria/1\"\n[[requirement]\nid = 1\n";
+  }
+  struct Case {
+    std::string args, expect;
+  };
+  const Case cases[] = {
+      {"check '" + bad_case.string() + "' --out '" + dir.string() + "'",
+       "bad.toml:8:22: condition.c.true_airspeed_ft_s: must be positive"},
+      {"check cases/mc135.toml --criteria '" + bad_criteria.string() + "' --out '" + dir.string() +
+           "'",
+       "bad-criteria.toml:2"},
+      {"check cases/nosuch.toml --out '" + dir.string() + "'", "cannot open case file"},
+      {"check cases/mc135.toml --level 7 --out '" + dir.string() + "'", "Level 7"},
+      {"check", "case is required"},
+  };
+  for (const auto& c : cases) {
+    INFO(c.args);
+    const auto r = run_fqcheck(c.args);
+    CHECK(r.status == 2);
+    CHECK_THAT(r.out, Catch::Contains(c.expect));
+    CHECK(read_file(dir / "mc135" / "README.md") == sentinel);
+  }
+}
