@@ -19,7 +19,7 @@ function(fqcheck_area_tests area)
   if(TARGET fqcheck_${area})
     set(_lib fqcheck::${area})
   elseif(area STREQUAL "golden")
-    set(_lib fqcheck::io fqcheck::measure fqcheck::modal)
+    set(_lib fqcheck::evaluation)
   else()
     set(_lib fqcheck::fqcheck)
   endif()
@@ -29,7 +29,7 @@ function(fqcheck_area_tests area)
     FQCHECK_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
     FQCHECK_TEST_DATA_DIR="${FQCHECK_TEST_DATA_DIR}"
     FQCHECK_BINARY="$<TARGET_FILE:fqcheck>")
-  if(area STREQUAL "cli" OR area STREQUAL "golden" OR area STREQUAL "report")
+  if(area STREQUAL "cli")
     add_dependencies(fqcheck_${area}_tests fqcheck)
   endif()
   catch_discover_tests(fqcheck_${area}_tests TEST_PREFIX "${area}: "
