@@ -48,21 +48,7 @@ namespace {
 MeasurementContext build_context(const std::vector<ManeuverResult>& maneuvers,
                                  const modal::ModalAnalysis& modes) {
   MeasurementContext ctx;
-  for (const auto& m : maneuvers) {
-    for (const auto& x : m.measurements) {
-      if (!x.ok() || !std::isfinite(x.value)) continue;
-      const std::string src = "trace: " + m.spec.id;
-      if (x.metric == mm::metric::dutch_roll_period && !ctx.dutch_roll_period_s) {
-        ctx.dutch_roll_period_s = ContextValue{x.value, src};
-      }
-      if (x.metric == mm::metric::dutch_roll_damping_ratio && !ctx.dutch_roll_damping_ratio) {
-        ctx.dutch_roll_damping_ratio = ContextValue{x.value, src};
-      }
-      if (x.metric == mm::metric::roll_mode_time_constant && !ctx.roll_mode_time_constant_s) {
-        ctx.roll_mode_time_constant_s = ContextValue{x.value, src};
-      }
-    }
-  }
+  for (const auto& m : maneuvers) add_trace_context(ctx, m.measurements, m.spec.id);
   if (const auto* dr = modal::find_mode(modes, modal::ModeKind::dutch_roll)) {
     if (!ctx.dutch_roll_period_s && dr->period_s) {
       ctx.dutch_roll_period_s = ContextValue{*dr->period_s, "eigenvalue of the Dutch-roll mode"};

@@ -152,20 +152,11 @@ RecordedAnalysis analyze_recorded(const Trace& trace, const std::string& source_
     if (!first_pass(cfg.maneuvers[i].spec.purpose)) continue;
     auto* src = dynamic_cast<TraceMetricSource*>(sources[i].get());
     if (!src) continue;
-    for (const auto& m : src->taken()) {
-      if (!m.ok() || !std::isfinite(m.value)) continue;
-      const ContextValue v{m.value, "trace: " + cfg.maneuvers[i].spec.id};
-      if (m.metric == measure::metric::dutch_roll_period && !ctx.dutch_roll_period_s) {
-        ctx.dutch_roll_period_s = v;
-      }
-      if (m.metric == measure::metric::dutch_roll_damping_ratio && !ctx.dutch_roll_damping_ratio) {
-        ctx.dutch_roll_damping_ratio = v;
-      }
-      if (m.metric == measure::metric::roll_mode_time_constant && !ctx.roll_mode_time_constant_s) {
-        ctx.roll_mode_time_constant_s = v;
-      }
-    }
+    add_trace_context(ctx, src->taken(), cfg.maneuvers[i].spec.id);
   }
+  // Noisy data: peak times from a least-squares parabola over +- T_d/6 (docs/measurements.md).
+  ctx.peak_fit_half_width_s =
+      ctx.dutch_roll_period_s ? ctx.dutch_roll_period_s->value / 6.0 : opt.peak_fit_half_width_s;
   cfg.context = ctx;
   for (std::size_t i = 0; i < cfg.maneuvers.size(); ++i) {
     if (!first_pass(cfg.maneuvers[i].spec.purpose)) measure_standard(i, ctx);

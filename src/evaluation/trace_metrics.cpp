@@ -4,6 +4,7 @@
 
 #include <cmath>
 
+#include "fqcheck/core/units.hpp"
 #include "fqcheck/measure/dutch_roll.hpp"
 #include "fqcheck/measure/large_input.hpp"
 #include "fqcheck/measure/metrics.hpp"
@@ -182,6 +183,7 @@ Measurement TraceMetricSource::compute(const MetricQuery& q) {
   if (metric == id::roll_rate_oscillation_ratio || metric == id::bank_oscillation_ratio) {
     mm::OscillationRatioOptions o;
     o.input_start_s = t0;
+    o.extrema.parabola_half_width_s = context_.peak_fit_half_width_s;
     o.damping_ratio = value_of(context_.dutch_roll_damping_ratio);
     o.direction = dir;
     auto m = metric == id::roll_rate_oscillation_ratio
@@ -193,8 +195,16 @@ Measurement TraceMetricSource::compute(const MetricQuery& q) {
   if (metric == id::sideslip_phase || metric == id::roll_rate_sideslip_phase) {
     mm::PhaseOptions o;
     o.input_start_s = t0;
+    o.extrema.parabola_half_width_s = context_.peak_fit_half_width_s;
     o.dutch_roll_period_s = value_of(context_.dutch_roll_period_s);
     o.roll_mode_time_constant_s = value_of(context_.roll_mode_time_constant_s);
+    if (context_.dutch_roll_period_s && context_.dutch_roll_damping_ratio) {
+      const double z = context_.dutch_roll_damping_ratio->value;
+      if (z > -1.0 && z < 1.0) {
+        o.dutch_roll_decay_rate_1_s =
+            z * (2.0 * pi / context_.dutch_roll_period_s->value) / std::sqrt(1.0 - z * z);
+      }
+    }
     o.direction = dir;
     auto m = metric == id::sideslip_phase ? mm::measure_sideslip_phase(trace_, o)
                                           : mm::measure_roll_rate_sideslip_phase(trace_, o);
@@ -227,6 +237,50 @@ Measurement TraceMetricSource::compute(const MetricQuery& q) {
       metric, unit,
       fmt::format("metric '{}' is not measured on a {} maneuver trace", metric,
                   maneuver_kind_name(spec_.kind)));
+}
+
+ContextValue representative_dutch_roll_period(const Measurement& period,
+                                              const std::string& source) {
+  for (const auto& t : period.provenance.tables) {
+    if (t.name != "peak pairs") continue;
+    std::size_t col = t.columns.size(), half = t.columns.size();
+    for (std::size_t i = 0; i < t.columns.size(); ++i) {
+      if (t.columns[i] == "period_s") col = i;
+      if (t.columns[i] == "half_period_estimate") half = i;
+    }
+    if (col == t.columns.size()) break;
+    double sum = 0.0;
+    std::size_t n = 0;
+    for (const auto& row : t.rows) {
+      if (half < row.size() && row[half] != 0.0) continue;
+      if (col < row.size() && std::isfinite(row[col])) {
+        sum += row[col];
+        ++n;
+      }
+    }
+    if (n > 0) {
+      return {sum / static_cast<double>(n),
+              fmt::format("{} (mean period of {} peak pair(s))", source, n)};
+    }
+  }
+  return {period.value, source};
+}
+
+void add_trace_context(MeasurementContext& ctx, const std::vector<Measurement>& taken,
+                       const std::string& maneuver_id) {
+  const std::string src = "trace: " + maneuver_id;
+  for (const auto& x : taken) {
+    if (!x.ok() || !std::isfinite(x.value)) continue;
+    if (x.metric == mm::metric::dutch_roll_period && !ctx.dutch_roll_period_s) {
+      ctx.dutch_roll_period_s = representative_dutch_roll_period(x, src);
+    }
+    if (x.metric == mm::metric::dutch_roll_damping_ratio && !ctx.dutch_roll_damping_ratio) {
+      ctx.dutch_roll_damping_ratio = ContextValue{x.value, src};
+    }
+    if (x.metric == mm::metric::roll_mode_time_constant && !ctx.roll_mode_time_constant_s) {
+      ctx.roll_mode_time_constant_s = ContextValue{x.value, src};
+    }
+  }
 }
 
 void FixedMetricSource::set(Measurement m) { values_[m.metric] = std::move(m); }

@@ -242,7 +242,10 @@ Setup setup(const Trace& trace, const PhaseOptions& o, bool need_p, const char* 
         "sideslip");
   }
   st.omega = 2 * pi / st.period;
-  if (x.size() >= 2) {
+  if (o.dutch_roll_decay_rate_1_s && std::isfinite(*o.dutch_roll_decay_rate_1_s)) {
+    st.sigma = *o.dutch_roll_decay_rate_1_s;
+    prov.notes.push_back("decay rate of the fitted sinusoid given (zeta_d omega_nd)");
+  } else if (x.size() >= 2) {
     double sl = 0;
     int n = 0;
     for (std::size_t i = 0; i + 1 < x.size(); ++i) {

@@ -28,6 +28,9 @@ namespace fqcheck::evaluation {
 struct RecordedOptions {
   std::optional<ManeuverKind> whole_trace_kind;  // --maneuver: one maneuver of this kind
   double large_step_threshold_deg = 10.0;
+  // Peak fitting on recorded data: +- T_d/6 when T_d is known from the file's doublet,
+  // else this (s).
+  double peak_fit_half_width_s = 0.5;
   flighttest::ConditioningOptions conditioning;
   flighttest::SegmentationOptions segmentation;
   std::vector<io::DescribedSegment> described_segments;  // from the description, if any

@@ -32,6 +32,9 @@ struct MeasurementContext {
   std::optional<ContextValue> dutch_roll_period_s;
   std::optional<ContextValue> dutch_roll_damping_ratio;
   std::optional<ContextValue> roll_mode_time_constant_s;
+  // Recorded (noisy) data: peak times and values from a least-squares parabola over
+  // +- this half width instead of three samples (phases, oscillation ratios). 0 = off.
+  double peak_fit_half_width_s = 0.0;
 };
 
 struct ManeuverTiming {
@@ -70,6 +73,19 @@ class FixedMetricSource : public criteria::MetricSource {
  private:
   std::map<std::string, measure::Measurement> values_;
 };
+
+// The Dutch-roll period other measurements are scaled by (psi_beta, angle p/beta,
+// Delta beta_max windows): the mean of the full-period readings of every peak pair of a
+// dutch_roll_period measurement (its provenance table), not the least favourable pair that
+// the requirement grades: psi_beta = -(360/T_d) t_n + (n-1) 360 is proportional to T_d's
+// error, so the best estimate of T_d is wanted there. Falls back to the measured value.
+ContextValue representative_dutch_roll_period(const measure::Measurement& period,
+                                              const std::string& source);
+
+// Context values taken from a configuration's dutch_roll and roll_mode maneuvers
+// (first measured value of each), T_d by representative_dutch_roll_period.
+void add_trace_context(MeasurementContext& ctx, const std::vector<measure::Measurement>& taken,
+                       const std::string& maneuver_id);
 
 // The metrics tabulated for a maneuver purpose in the reports (the thesis's Tables V-XIV
 // columns); roll-performance k uses `roll_performance`.

@@ -39,6 +39,10 @@ struct PhaseOptions {
   double input_start_s = 0.0;
   std::optional<double> dutch_roll_period_s;
   std::optional<double> roll_mode_time_constant_s;
+  // Decay rate sigma = zeta_d omega_nd (1/s) of the damped sinusoid fitted with the ramp
+  // line; when absent it is estimated from the log ratio of the ramp-removed extrema, which
+  // is noise-sensitive on recorded data.
+  std::optional<double> dutch_roll_decay_rate_1_s;
   double roll_mode_time_constants_to_skip = 1.0;
   RollDirection direction = RollDirection::right;
   ExtremumOptions extrema{};
