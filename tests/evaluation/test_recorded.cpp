@@ -34,14 +34,18 @@ struct Recording {
   std::vector<double> t;
   std::map<std::string, std::vector<double>> ch;  // canonical units
 };
-void append(Recording& rec, const Trace& tr, double lead_s) {
+// roll_in: a small aileron doublet 2-4 s into the lead-in, as a pilot sets up a bank before
+// releasing the controls (the segmenter then reads the quiet stretch after it as the release).
+void append(Recording& rec, const Trace& tr, double lead_s, bool roll_in = false) {
   const double t0 = rec.t.empty() ? 0.0 : rec.t.back() + 0.01;
   const auto names = {"beta", "p", "r", "phi", "psi", "ay", "delta_a", "delta_r", "delta_r_sas"};
   for (int k = 0; k < static_cast<int>(lead_s * 100); ++k) {
     rec.t.push_back(t0 + k * 0.01);
     for (const char* n : names) {
       const auto& v = tr.values(n);
-      rec.ch[n].push_back(std::string(n) == "phi" || std::string(n) == "psi" ? v.front() : 0.0);
+      double x = std::string(n) == "phi" || std::string(n) == "psi" ? v.front() : 0.0;
+      if (roll_in && std::string(n) == "delta_a" && k >= 200 && k < 400) x = k < 300 ? 3.0 : -3.0;
+      rec.ch[n].push_back(x);
     }
   }
   const double t1 = t0 + lead_s;
@@ -205,4 +209,38 @@ TEST_CASE("recorded purposes follow the documented rule", "[evaluation][recorded
   CHECK(recorded_purpose(ManeuverKind::aileron_step, -15, 10) == ManeuverPurpose::large_roll);
   CHECK(recorded_purpose(ManeuverKind::aileron_step, 6, 10) == ManeuverPurpose::small_roll);
   CHECK(recorded_purpose(ManeuverKind::aileron_doublet, 30, 10) == ManeuverPurpose::excitation);
+}
+
+TEST_CASE("doublet, aileron step and bank-and-release in one file: three maneuvers, each measured",
+          "[evaluation][recorded]") {
+  const auto c = load_case(source_path("cases/mc135.toml"));
+  const auto sys = build_system(c, "cruise1", "sas");
+  Recording rec;
+  append(rec, simulate(sys, plan_item("rudder_doublet_5")).trace, 5.0);
+  append(rec, simulate(sys, plan_item("aileron_step_4")).trace, 8.0);
+  append(rec, simulate(sys, plan_item("bank_release_20")).trace, 14.0, true);
+  std::vector<Channel> channels;
+  for (const auto& [n, v] : rec.ch) {
+    channels.push_back({n, n == "p" || n == "r" ? "deg/s" : n == "ay" ? "ft/s^2" : "deg", v});
+  }
+  const Trace trace(rec.t, channels);
+  const auto a = evaluation::analyze_recorded(trace, "three.csv", nullptr, {});
+  const auto& seg = a.segmentation.segments;
+  REQUIRE(seg.size() == 3);
+  CHECK(seg[0].kind == ManeuverKind::rudder_doublet);
+  CHECK(seg[1].kind == ManeuverKind::aileron_step);
+  CHECK(seg[2].kind == ManeuverKind::bank_release);
+  CHECK(seg[0].time_origin_s == Approx(5.0).margin(0.01));
+  CHECK(a.segmentation.roll_in_inputs.size() == 1);
+  const auto& cfg = a.result.conditions.front().configurations.front();
+  const auto* zeta = get(cfg, ManeuverPurpose::dutch_roll, id::dutch_roll_damping_ratio);
+  const auto* k = get(cfg, ManeuverPurpose::small_roll, id::roll_performance_ratio);
+  const auto* spiral = get(cfg, ManeuverPurpose::spiral, id::spiral_time_to_double);
+  REQUIRE(zeta);
+  REQUIRE(k);
+  REQUIRE(spiral);
+  CHECK(zeta->ok());
+  CHECK(k->ok());
+  CHECK(spiral->ok());
+  CHECK(std::isinf(spiral->value));  // Cruise 1 SAS spiral root -0.0053: convergent
 }
