@@ -48,10 +48,11 @@ int main(int argc, char** argv) {
       best_check = std::min(best_check, std::chrono::duration<double>(t2 - t1).count());
       best_all = std::min(best_all, std::chrono::duration<double>(t3 - t1).count());
     }
-    fmt::print("{}: simulation only {:.1f} ms; check (simulate + measure + grade) {:.1f} ms "
-               "(ratio {:.2f}); with all outputs rendered ({} kB) {:.1f} ms (ratio {:.2f}); best of {}\n",
-               file, best_sim * 1e3, best_check * 1e3, best_check / best_sim, bytes / 1024,
-               best_all * 1e3, best_all / best_sim, repeats);
+    fmt::print(
+        "{}: simulation only {:.1f} ms; check (simulate + measure + grade) {:.1f} ms "
+        "(ratio {:.2f}); with all outputs rendered ({} kB) {:.1f} ms (ratio {:.2f}); best of {}\n",
+        file, best_sim * 1e3, best_check * 1e3, best_check / best_sim, bytes / 1024, best_all * 1e3,
+        best_all / best_sim, repeats);
   }
   return 0;
 }

@@ -18,7 +18,8 @@ int main(int argc, char** argv) {
   const auto plan = default_test_plan();
   std::vector<ClosedLoopSystem> systems;
   for (const auto& cond : c.conditions) {
-    for (const auto& cfg : c.configurations) systems.push_back(build_system(c, cond.condition.id, cfg.id));
+    for (const auto& cfg : c.configurations)
+      systems.push_back(build_system(c, cond.condition.id, cfg.id));
   }
   double simulated_s = 0.0;
   for (const auto& m : plan) simulated_s += m.duration_s;
@@ -35,13 +36,15 @@ int main(int argc, char** argv) {
       for (const auto& s : systems) {
         for (const auto& m : plan) n += simulate(s, m, o).integrator_steps;
       }
-      const double dt = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+      const double dt =
+          std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
       best[k] = std::min(best[k], dt);
       steps[k] = n;
     }
   }
-  fmt::print("whole default plan: {} systems x {} maneuvers = {:.0f} simulated s at 100 Hz, best of {}\n",
-             systems.size(), plan.size(), simulated_s, repeats);
+  fmt::print(
+      "whole default plan: {} systems x {} maneuvers = {:.0f} simulated s at 100 Hz, best of {}\n",
+      systems.size(), plan.size(), simulated_s, repeats);
   for (int k = 0; k < 2; ++k) {
     fmt::print("  {:<46} {:8.2f} ms  {:7.2f} us per simulated s  {:7} steps  ratio {:.2f}\n",
                integrator_name(kinds[k]), best[k] * 1e3, best[k] / simulated_s * 1e6, steps[k],

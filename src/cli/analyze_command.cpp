@@ -22,9 +22,8 @@ namespace fqcheck::cli {
 int run_analyze(const AnalyzeArgs& a) {
   namespace fs = std::filesystem;
   // Inputs first: nothing is written unless everything loads.
-  io::TraceDescription desc =
-      a.describe_file ? io::read_trace_description_file(*a.describe_file)
-                      : io::default_trace_description();
+  io::TraceDescription desc = a.describe_file ? io::read_trace_description_file(*a.describe_file)
+                                              : io::default_trace_description();
   std::vector<io::ChannelMapOverride> maps;
   for (const auto& m : a.maps) maps.push_back(io::parse_channel_map_override(m));
   io::apply_channel_map_overrides(desc, maps);
@@ -34,7 +33,8 @@ int run_analyze(const AnalyzeArgs& a) {
   if (a.maneuver) {
     ManeuverKind k;
     if (!parse_maneuver_kind(*a.maneuver, k)) {
-      throw InputError({"", 0, 0, "--maneuver"}, fmt::format("unknown maneuver kind '{}'", *a.maneuver));
+      throw InputError({"", 0, 0, "--maneuver"},
+                       fmt::format("unknown maneuver kind '{}'", *a.maneuver));
     }
     opt.whole_trace_kind = k;
   }
@@ -49,18 +49,19 @@ int run_analyze(const AnalyzeArgs& a) {
   }
   if (a.aircraft_class) {
     auto c = parse_aircraft_class(*a.aircraft_class);
-    if (!c) throw InputError({"", 0, 0, "--class"}, fmt::format("unknown Class '{}'", *a.aircraft_class));
+    if (!c)
+      throw InputError({"", 0, 0, "--class"}, fmt::format("unknown Class '{}'", *a.aircraft_class));
     opt.aircraft_class = *c;
   }
   if (a.category) {
     auto c = parse_category(*a.category);
-    if (!c) throw InputError({"", 0, 0, "--category"}, fmt::format("unknown Category '{}'", *a.category));
+    if (!c)
+      throw InputError({"", 0, 0, "--category"}, fmt::format("unknown Category '{}'", *a.category));
     opt.category = *c;
   }
   opt.level = a.level.value_or(1);
 
-  auto analysis =
-      evaluation::analyze_recorded(trace, a.trace_file, cr ? &*cr : nullptr, opt);
+  auto analysis = evaluation::analyze_recorded(trace, a.trace_file, cr ? &*cr : nullptr, opt);
   evaluation::CheckResult result;
   result.criteria_file = a.criteria_file.value_or("(none: measurements only)");
   result.criteria_spec = cr ? cr->spec : "none";
@@ -82,13 +83,14 @@ int run_analyze(const AnalyzeArgs& a) {
 
   if (!a.quiet) {
     const auto& rep = analysis.conditioning;
-    std::cout << fmt::format("conditioning: {} samples, median dt {:.4g} s{}; {}\n", trace.size(),
-                             rep.sampling.median_dt_s,
-                             rep.resampled ? fmt::format(", resampled to {:.4g} s", rep.resampled_to_dt_s)
-                                           : std::string(),
-                             rep.filtered ? fmt::format("low-pass {:.3g} Hz ({})", rep.filter_cutoff_hz,
-                                                        rep.dutch_roll_frequency_source)
-                                          : std::string("not filtered"));
+    std::cout << fmt::format(
+        "conditioning: {} samples, median dt {:.4g} s{}; {}\n", trace.size(),
+        rep.sampling.median_dt_s,
+        rep.resampled ? fmt::format(", resampled to {:.4g} s", rep.resampled_to_dt_s)
+                      : std::string(),
+        rep.filtered ? fmt::format("low-pass {:.3g} Hz ({})", rep.filter_cutoff_hz,
+                                   rep.dutch_roll_frequency_source)
+                     : std::string("not filtered"));
     for (const auto& n : rep.notes) std::cout << "  note: " << n << "\n";
     std::cout << flighttest::segmentation_summary(analysis.segmentation);
     const auto& cfg = result.cases.front().conditions.front().configurations.front();

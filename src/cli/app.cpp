@@ -16,8 +16,9 @@
 namespace fqcheck::cli {
 
 int run(int argc, char** argv) {
-  CLI::App app{"fqcheck: lateral-directional flying-qualities checks (MIL-F-8785A/C) from "
-               "simulated or recorded time histories"};
+  CLI::App app{
+      "fqcheck: lateral-directional flying-qualities checks (MIL-F-8785A/C) from "
+      "simulated or recorded time histories"};
   app.set_version_flag("--version", std::string("fqcheck ") + FQCHECK_VERSION);
   app.require_subcommand(1);
 
@@ -49,11 +50,13 @@ int run(int argc, char** argv) {
   CheckArgs check;
   auto* c = app.add_subcommand("check", "simulate the test plan, measure, grade and report");
   c->add_option("case", check.case_files, "case file(s) (TOML)")->required();
-  c->add_option("--criteria", check.criteria_file, "criteria file (default criteria/mil-f-8785a.toml)");
+  c->add_option("--criteria", check.criteria_file,
+                "criteria file (default criteria/mil-f-8785a.toml)");
   c->add_option("--out", check.out_dir, "directory for the Markdown reports");
   c->add_option("--json", check.json_file, "JSON results file (schema fqcheck-results/1)");
   c->add_option("--junit", check.junit_file, "JUnit XML file");
-  c->add_option("--gate", check.gate, "configuration ids whose verdicts set the exit code (default all)");
+  c->add_option("--gate", check.gate,
+                "configuration ids whose verdicts set the exit code (default all)");
   c->add_option("--level", check.level, "Level to grade against (MIL-F-8785C; default 1)");
   c->add_option("--set", check.parameters, "parameter override NAME=VALUE (repeatable)");
   c->add_flag("--quiet", check.quiet, "no summary on standard output");

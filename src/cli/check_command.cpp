@@ -7,9 +7,9 @@
 #include "fqcheck/criteria/loader.hpp"
 #include "fqcheck/evaluation/check_case.hpp"
 #include "fqcheck/io/atomic_file.hpp"
-#include "fqcheck/report/markdown_report.hpp"
 #include "fqcheck/report/json_results.hpp"
 #include "fqcheck/report/junit.hpp"
+#include "fqcheck/report/markdown_report.hpp"
 
 #ifndef FQCHECK_VERSION
 #define FQCHECK_VERSION "unknown"
@@ -34,10 +34,11 @@ void print_summary(const evaluation::CheckResult& r) {
                                   v.status == criteria::VerdictStatus::fail ? "" : "(?)");
           }
         }
-        std::cout << fmt::format("{:<14} {:<16} {:<5} pass {:>2}  fail {:>2}  indeterminate {:>2}  "
-                                 "n/a {:>2}{}\n",
-                                 cond.condition.id, cfg.id, cfg.gated ? "gated" : "-", n[0], n[1],
-                                 n[2], n[3], failed.empty() ? "" : "  :" + failed);
+        std::cout << fmt::format(
+            "{:<14} {:<16} {:<5} pass {:>2}  fail {:>2}  indeterminate {:>2}  "
+            "n/a {:>2}{}\n",
+            cond.condition.id, cfg.id, cfg.gated ? "gated" : "-", n[0], n[1], n[2], n[3],
+            failed.empty() ? "" : "  :" + failed);
       }
     }
   }

@@ -45,7 +45,8 @@ int run_modal(const ModalArgs& a) {
   }
   std::vector<report::ConfigurationModal> results;
   for (const auto& cond : conds) {
-    for (const auto& cfg : cfgs) results.push_back(report::analyze_configuration(c, cond, cfg, overrides));
+    for (const auto& cfg : cfgs)
+      results.push_back(report::analyze_configuration(c, cond, cfg, overrides));
   }
   if (a.json) {
     std::cout << report::modal_to_json(c, results).dump(2) << "\n";

@@ -13,7 +13,8 @@ namespace {
 struct Affine {
   Eigen::RowVectorXd x, u, w;
   Affine(Eigen::Index n, Eigen::Index m)
-      : x(Eigen::RowVectorXd::Zero(n)), u(Eigen::RowVectorXd::Zero(2)),
+      : x(Eigen::RowVectorXd::Zero(n)),
+        u(Eigen::RowVectorXd::Zero(2)),
         w(Eigen::RowVectorXd::Zero(m)) {}
   Affine& add(const Affine& o, double k) {
     x += k * o.x;
@@ -25,8 +26,7 @@ struct Affine {
 
 class Assembler {
  public:
-  Assembler(const StateSpace& airframe, const BlockDiagram& diagram)
-      : af_(airframe), dg_(diagram) {
+  Assembler(const StateSpace& airframe, const BlockDiagram& diagram) : af_(airframe), dg_(diagram) {
     if (af_.inputs.size() != 2 || af_.inputs[0].name != "delta_a" ||
         af_.inputs[1].name != "delta_r") {
       throw std::invalid_argument("airframe inputs must be [delta_a, delta_r]");
@@ -140,7 +140,9 @@ class Assembler {
   }
 
  private:
-  static bool is_pilot(const std::string& n) { return n == "delta_a_pilot" || n == "delta_r_pilot"; }
+  static bool is_pilot(const std::string& n) {
+    return n == "delta_a_pilot" || n == "delta_r_pilot";
+  }
 
   Affine zero() const { return Affine(n_, m_); }
 
@@ -170,8 +172,8 @@ class Assembler {
         if (s == name) on = true;
         if (on) path += s + " -> ";
       }
-      throw std::invalid_argument(fmt::format(
-          "algebraic loop (a cycle of direct feedthrough): {}{}", path, name));
+      throw std::invalid_argument(
+          fmt::format("algebraic loop (a cycle of direct feedthrough): {}{}", path, name));
     }
     stack_.push_back(name);
     Affine out = zero();
@@ -196,9 +198,15 @@ class Assembler {
           if (r.D != 0.0) out.add(block_input(i), r.D);
           break;
         }
-        case BlockType::gain: out.add(block_input(i), b.gain); break;
-        case BlockType::sum: out.add(block_input(i), 1.0); break;
-        case BlockType::saturation: out.w(sat_index_.at(i)) = 1.0; break;
+        case BlockType::gain:
+          out.add(block_input(i), b.gain);
+          break;
+        case BlockType::sum:
+          out.add(block_input(i), 1.0);
+          break;
+        case BlockType::saturation:
+          out.w(sat_index_.at(i)) = 1.0;
+          break;
       }
     } else {
       std::string known = "beta, p, r, phi, psi, ay, delta_a_pilot, delta_r_pilot";

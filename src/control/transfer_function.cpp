@@ -39,7 +39,9 @@ TransferFunction TransferFunction::from_gain_zeros_poles(
   return tf;
 }
 
-TransferFunction TransferFunction::constant(double k) { return {{k}, {1.0}}; }
+TransferFunction TransferFunction::constant(double k) {
+  return {{k}, {1.0}};
+}
 
 TransferFunction TransferFunction::washout(double tau, double gain) {
   return {{gain * tau, 0.0}, {tau, 1.0}};
@@ -74,9 +76,9 @@ SisoRealization realize(const TransferFunction& tf) {
   if (num.empty()) num = {0.0};
   const std::size_t n = tf.denominator.size() - 1;
   if (num.size() - 1 > n) {
-    throw std::invalid_argument(fmt::format(
-        "improper transfer function: numerator degree {} exceeds denominator degree {}",
-        num.size() - 1, n));
+    throw std::invalid_argument(
+        fmt::format("improper transfer function: numerator degree {} exceeds denominator degree {}",
+                    num.size() - 1, n));
   }
   const double a0 = tf.denominator.front();
   std::vector<double> a(n + 1), b(n + 1, 0.0);

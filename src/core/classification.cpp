@@ -4,11 +4,16 @@ namespace fqcheck {
 
 std::string_view aircraft_class_name(AircraftClass c) {
   switch (c) {
-    case AircraftClass::I: return "I";
-    case AircraftClass::II_L: return "II-L";
-    case AircraftClass::II_C: return "II-C";
-    case AircraftClass::III: return "III";
-    case AircraftClass::IV: return "IV";
+    case AircraftClass::I:
+      return "I";
+    case AircraftClass::II_L:
+      return "II-L";
+    case AircraftClass::II_C:
+      return "II-C";
+    case AircraftClass::III:
+      return "III";
+    case AircraftClass::IV:
+      return "IV";
   }
   return "?";
 }
@@ -24,9 +29,12 @@ std::optional<AircraftClass> parse_aircraft_class(std::string_view s) {
 
 std::string_view category_name(FlightPhaseCategory c) {
   switch (c) {
-    case FlightPhaseCategory::A: return "A";
-    case FlightPhaseCategory::B: return "B";
-    case FlightPhaseCategory::C: return "C";
+    case FlightPhaseCategory::A:
+      return "A";
+    case FlightPhaseCategory::B:
+      return "B";
+    case FlightPhaseCategory::C:
+      return "C";
   }
   return "?";
 }

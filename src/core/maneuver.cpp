@@ -70,11 +70,14 @@ ControlAxis control_axis(ManeuverKind k) {
   switch (k) {
     case ManeuverKind::rudder_step:
     case ManeuverKind::rudder_pulse:
-    case ManeuverKind::rudder_doublet: return ControlAxis::rudder;
+    case ManeuverKind::rudder_doublet:
+      return ControlAxis::rudder;
     case ManeuverKind::aileron_step:
     case ManeuverKind::aileron_pulse:
-    case ManeuverKind::aileron_doublet: return ControlAxis::aileron;
-    case ManeuverKind::bank_release: return ControlAxis::none;
+    case ManeuverKind::aileron_doublet:
+      return ControlAxis::aileron;
+    case ManeuverKind::bank_release:
+      return ControlAxis::none;
   }
   return ControlAxis::none;
 }
@@ -107,8 +110,8 @@ std::vector<ManeuverSpec> default_test_plan() {
                   0.0, 2.0, 0.0, 0.0, std::numeric_limits<double>::quiet_NaN(), 12.0,
                   "aileron step 'of some small duration (1 or 2 sec)' (Ch. III): 2 s chosen; "
                   "magnitude irrelevant in the linear equations, 5 deg chosen"});
-  plan.push_back({"bank_release_20", ManeuverKind::bank_release, ManeuverPurpose::spiral, 0.0,
-                  0.0, inf, 0.0, 20.0, std::numeric_limits<double>::quiet_NaN(), 60.0,
+  plan.push_back({"bank_release_20", ManeuverKind::bank_release, ManeuverPurpose::spiral, 0.0, 0.0,
+                  inf, 0.0, 20.0, std::numeric_limits<double>::quiet_NaN(), 60.0,
                   "rolled to 20 deg and released (Ch. III): initial bank 20 deg with the other "
                   "states zero; controls free (augmentation on)"});
   for (double a : {20.0, 15.0}) {
@@ -143,9 +146,9 @@ ManeuverSpec parse_maneuver_spec(std::string_view text) {
   if (!parse_maneuver_kind(parts[0], m.kind)) {
     std::string kinds;
     for (const auto& [k, n] : kKinds) kinds += (kinds.empty() ? "" : ", ") + std::string(n);
-    throw InputError({"", 0, 0, "maneuver"},
-                     fmt::format("'{}': unknown maneuver kind '{}' (known: {})", text, parts[0],
-                                 kinds));
+    throw InputError(
+        {"", 0, 0, "maneuver"},
+        fmt::format("'{}': unknown maneuver kind '{}' (known: {})", text, parts[0], kinds));
   }
   if (parts.size() < 2 || parts.size() > 4) {
     throw InputError({"", 0, 0, "maneuver"},

@@ -16,9 +16,9 @@ Trace::Trace(std::vector<double> time_s, std::vector<Channel> channels,
     const auto& c = channels_[i];
     if (c.name.empty()) throw std::invalid_argument("trace channel with an empty name");
     if (c.values.size() != time_.size()) {
-      throw std::invalid_argument(fmt::format(
-          "trace channel '{}' has {} samples, the time base has {}", c.name, c.values.size(),
-          time_.size()));
+      throw std::invalid_argument(
+          fmt::format("trace channel '{}' has {} samples, the time base has {}", c.name,
+                      c.values.size(), time_.size()));
     }
     if (!lookup_unit(c.unit)) {
       throw std::invalid_argument(
@@ -43,8 +43,8 @@ const Channel& Trace::channel(std::string_view name) const {
   if (const auto* c = find(name)) return *c;
   std::string names;
   for (const auto& c : channels_) names += (names.empty() ? "" : ", ") + c.name;
-  throw std::out_of_range(
-      fmt::format("trace has no channel '{}' (channels: {})", name, names.empty() ? "none" : names));
+  throw std::out_of_range(fmt::format("trace has no channel '{}' (channels: {})", name,
+                                      names.empty() ? "none" : names));
 }
 
 Trace Trace::with_channel(Channel c) const {

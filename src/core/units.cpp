@@ -37,26 +37,40 @@ constexpr std::array kUnits{
 
 std::string_view canonical_unit(Dimension d) {
   switch (d) {
-    case Dimension::time: return "s";
-    case Dimension::angle: return "deg";
-    case Dimension::angular_rate: return "deg/s";
-    case Dimension::acceleration: return "ft/s^2";
-    case Dimension::length: return "ft";
-    case Dimension::speed: return "ft/s";
-    case Dimension::dimensionless: return "1";
+    case Dimension::time:
+      return "s";
+    case Dimension::angle:
+      return "deg";
+    case Dimension::angular_rate:
+      return "deg/s";
+    case Dimension::acceleration:
+      return "ft/s^2";
+    case Dimension::length:
+      return "ft";
+    case Dimension::speed:
+      return "ft/s";
+    case Dimension::dimensionless:
+      return "1";
   }
   return "1";
 }
 
 std::string_view dimension_name(Dimension d) {
   switch (d) {
-    case Dimension::time: return "time";
-    case Dimension::angle: return "angle";
-    case Dimension::angular_rate: return "angular rate";
-    case Dimension::acceleration: return "acceleration";
-    case Dimension::length: return "length";
-    case Dimension::speed: return "speed";
-    case Dimension::dimensionless: return "dimensionless";
+    case Dimension::time:
+      return "time";
+    case Dimension::angle:
+      return "angle";
+    case Dimension::angular_rate:
+      return "angular rate";
+    case Dimension::acceleration:
+      return "acceleration";
+    case Dimension::length:
+      return "length";
+    case Dimension::speed:
+      return "speed";
+    case Dimension::dimensionless:
+      return "dimensionless";
   }
   return "dimensionless";
 }

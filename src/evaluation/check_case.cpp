@@ -44,11 +44,8 @@ std::optional<criteria::RollPerformanceRequirement> roll_performance_for(
 
 namespace {
 
-// T_d, zeta_d, tau_R for this configuration: trace first, eigenvalues as the fallback.
-MeasurementContext build_context(const std::vector<ManeuverResult>& maneuvers,
-                                 const modal::ModalAnalysis& modes) {
-  MeasurementContext ctx;
-  for (const auto& m : maneuvers) add_trace_context(ctx, m.measurements, m.spec.id);
+// T_d, zeta_d, tau_R still missing in `ctx`: from the eigenvalues.
+void complete_from_model(MeasurementContext& ctx, const modal::ModalAnalysis& modes) {
   if (const auto* dr = modal::find_mode(modes, modal::ModeKind::dutch_roll)) {
     if (!ctx.dutch_roll_period_s && dr->period_s) {
       ctx.dutch_roll_period_s = ContextValue{*dr->period_s, "eigenvalue of the Dutch-roll mode"};
@@ -64,7 +61,6 @@ MeasurementContext build_context(const std::vector<ManeuverResult>& maneuvers,
           ContextValue{*roll->time_constant_s, "eigenvalue of the roll mode"};
     }
   }
-  return ctx;
 }
 
 mm::Measurement phi_beta_measurement(const modal::ModalAnalysis& modes) {
@@ -85,6 +81,47 @@ mm::Measurement phi_beta_measurement(const modal::ModalAnalysis& modes) {
 
 }  // namespace
 
+void measure_and_grade(ConfigurationResult& cfg, const MeasurementContext& first_pass,
+                       const std::function<void(MeasurementContext&)>& complete,
+                       const SourceFactory& make_source,
+                       std::optional<criteria::RollPerformanceRequirement> rp,
+                       const criteria::Criteria* cr, const criteria::GradingContext& grading,
+                       criteria::MetricSource* condition_source) {
+  auto& maneuvers = cfg.maneuvers;
+  std::vector<std::unique_ptr<ManeuverMetricSource>> sources(maneuvers.size());
+  auto measure_standard = [&](std::size_t i, const MeasurementContext& ctx) {
+    sources[i] = make_source(i, ctx);
+    for (const auto& q : standard_queries(maneuvers[i].spec.purpose, rp)) {
+      (void)sources[i]->measure(q);
+    }
+  };
+  auto in_first_pass = [&](std::size_t i) {
+    const auto p = maneuvers[i].spec.purpose;
+    return p == ManeuverPurpose::dutch_roll || p == ManeuverPurpose::roll_mode;
+  };
+  for (std::size_t i = 0; i < maneuvers.size(); ++i) {
+    if (in_first_pass(i)) measure_standard(i, first_pass);
+  }
+  MeasurementContext ctx;
+  for (std::size_t i = 0; i < maneuvers.size(); ++i) {
+    if (in_first_pass(i)) add_trace_context(ctx, sources[i]->taken(), maneuvers[i].spec.id);
+  }
+  if (complete) complete(ctx);
+  cfg.context = ctx;
+  for (std::size_t i = 0; i < maneuvers.size(); ++i) {
+    if (!in_first_pass(i)) measure_standard(i, ctx);
+  }
+  if (cr) {
+    std::vector<criteria::ManeuverInput> inputs;
+    for (std::size_t i = 0; i < maneuvers.size(); ++i) {
+      inputs.push_back({maneuvers[i].spec, sources[i].get()});
+    }
+    cfg.verdicts = criteria::grade(*cr, grading, inputs, condition_source);
+  }
+  for (std::size_t i = 0; i < maneuvers.size(); ++i)
+    maneuvers[i].measurements = sources[i]->taken();
+}
+
 CaseResult check_case(const CaseFile& c, const criteria::Criteria& cr, const CheckOptions& opt) {
   CaseResult out;
   out.case_file = c;
@@ -101,8 +138,8 @@ CaseResult check_case(const CaseFile& c, const criteria::Criteria& cr, const Che
       ConfigurationResult r;
       r.id = cfg.id;
       r.name = cfg.name;
-      r.gated = opt.gate.empty() ||
-                std::find(opt.gate.begin(), opt.gate.end(), cfg.id) != opt.gate.end();
+      r.gated =
+          opt.gate.empty() || std::find(opt.gate.begin(), opt.gate.end(), cfg.id) != opt.gate.end();
       const auto system = build_system(c, cond.condition.id, cfg.id, opt.parameter_overrides);
       r.modes = modal::analyze_modes(system.linear());
       // 1. Simulate and take the standard measurements of each maneuver (doublet and pulse
@@ -114,37 +151,19 @@ CaseResult check_case(const CaseFile& c, const criteria::Criteria& cr, const Che
         mr.timing = maneuver_timing(m, mr.simulation.input_removed_s);
         r.maneuvers.push_back(std::move(mr));
       }
-      // One metric source per maneuver serves both the report's standard measurements and
-      // the grading, so that every number is taken once, the same way.
-      const MeasurementContext from_model = build_context({}, r.modes);
-      std::vector<std::unique_ptr<TraceMetricSource>> sources(r.maneuvers.size());
-      auto measure_standard = [&](std::size_t i, const MeasurementContext& ctx) {
-        auto& mr = r.maneuvers[i];
-        sources[i] = std::make_unique<TraceMetricSource>(mr.simulation.trace, mr.spec, mr.timing, ctx);
-        for (const auto& q : standard_queries(mr.spec.purpose, rp)) (void)sources[i]->measure(q);
-        mr.measurements = sources[i]->taken();
-      };
-      auto first_pass = [](ManeuverPurpose p) {
-        return p == ManeuverPurpose::dutch_roll || p == ManeuverPurpose::roll_mode;
-      };
-      for (std::size_t i = 0; i < r.maneuvers.size(); ++i) {
-        if (first_pass(r.maneuvers[i].spec.purpose)) measure_standard(i, from_model);
-      }
-      r.context = build_context(r.maneuvers, r.modes);
-      for (std::size_t i = 0; i < r.maneuvers.size(); ++i) {
-        if (!first_pass(r.maneuvers[i].spec.purpose)) measure_standard(i, r.context);
-      }
-      // 2. Grade: the engine asks for what each verdict needs.
-      std::vector<criteria::ManeuverInput> inputs;
-      for (std::size_t i = 0; i < r.maneuvers.size(); ++i) {
-        inputs.push_back({r.maneuvers[i].spec, sources[i].get()});
-      }
       FixedMetricSource condition_source;
       condition_source.set(phi_beta_measurement(r.modes));
-      r.verdicts = criteria::grade(cr, gctx, inputs, &condition_source);
-      for (std::size_t i = 0; i < r.maneuvers.size(); ++i) {
-        r.maneuvers[i].measurements = sources[i]->taken();
-      }
+      const auto& modes = r.modes;
+      MeasurementContext from_model;
+      complete_from_model(from_model, modes);
+      measure_and_grade(
+          r, from_model, [&](MeasurementContext& ctx) { complete_from_model(ctx, modes); },
+          [&](std::size_t i, const MeasurementContext& ctx) {
+            const auto& mr = r.maneuvers[i];
+            return std::make_unique<TraceMetricSource>(mr.simulation.trace, mr.spec, mr.timing,
+                                                       ctx);
+          },
+          rp, &cr, gctx, &condition_source);
       cres.configurations.push_back(std::move(r));
     }
     out.conditions.push_back(std::move(cres));

@@ -12,14 +12,19 @@ namespace fqcheck::evaluation {
 ManeuverPurpose recorded_purpose(ManeuverKind kind, double magnitude_deg, double threshold) {
   switch (kind) {
     case ManeuverKind::rudder_doublet:
-    case ManeuverKind::rudder_pulse: return ManeuverPurpose::dutch_roll;
-    case ManeuverKind::aileron_pulse: return ManeuverPurpose::roll_mode;
-    case ManeuverKind::bank_release: return ManeuverPurpose::spiral;
+    case ManeuverKind::rudder_pulse:
+      return ManeuverPurpose::dutch_roll;
+    case ManeuverKind::aileron_pulse:
+      return ManeuverPurpose::roll_mode;
+    case ManeuverKind::bank_release:
+      return ManeuverPurpose::spiral;
     case ManeuverKind::aileron_step:
       return std::abs(magnitude_deg) >= threshold ? ManeuverPurpose::large_roll
                                                   : ManeuverPurpose::small_roll;
-    case ManeuverKind::aileron_doublet: return ManeuverPurpose::excitation;
-    case ManeuverKind::rudder_step: return ManeuverPurpose::custom;
+    case ManeuverKind::aileron_doublet:
+      return ManeuverPurpose::excitation;
+    case ManeuverKind::rudder_step:
+      return ManeuverPurpose::custom;
   }
   return ManeuverPurpose::custom;
 }
@@ -33,23 +38,6 @@ Trace window(const Trace& t, double t0, double t1, double origin) {
   for (auto& x : time) x -= origin;
   return Trace(std::move(time), w.channels(), w.metadata());
 }
-
-// A source for an unusable segment: every metric indeterminate with the segment's reason.
-class UnusableSource : public criteria::MetricSource {
- public:
-  explicit UnusableSource(std::string reason) : reason_(std::move(reason)) {}
-  measure::Measurement measure(const criteria::MetricQuery& q) override {
-    const auto info = measure::find_metric(q.metric);
-    auto m = measure::Measurement::indeterminate(q.metric, info ? std::string(info->unit) : "1",
-                                                 "segment not usable: " + reason_);
-    taken_.push_back(m);
-    return m;
-  }
-  std::vector<measure::Measurement> taken_;
-
- private:
-  std::string reason_;
-};
 
 }  // namespace
 
@@ -94,8 +82,8 @@ RecordedAnalysis analyze_recorded(const Trace& trace, const std::string& source_
 
   CaseFile cf;
   cf.path = source_name;
-  cf.aircraft_name = trace.metadata().count("aircraft") ? trace.metadata().at("aircraft")
-                                                        : "recorded trace";
+  cf.aircraft_name =
+      trace.metadata().count("aircraft") ? trace.metadata().at("aircraft") : "recorded trace";
   cf.aircraft_class = opt.aircraft_class;
   cf.description = fmt::format("Recorded trace {}", source_name);
   ConditionResult cond;
@@ -106,13 +94,12 @@ RecordedAnalysis analyze_recorded(const Trace& trace, const std::string& source_
   cfg.id = "recorded";
   cfg.name = "recorded";
 
-  std::vector<std::unique_ptr<criteria::MetricSource>> sources;
   std::vector<bool> usable;
   for (const auto& s : segments) {
     ManeuverResult mr;
     mr.spec = flighttest::to_maneuver_spec(s);
-    mr.spec.purpose = recorded_purpose(mr.spec.kind, mr.spec.magnitude_deg,
-                                       opt.large_step_threshold_deg);
+    mr.spec.purpose =
+        recorded_purpose(mr.spec.kind, mr.spec.magnitude_deg, opt.large_step_threshold_deg);
     const double t0 = std::isfinite(s.trim_start_s) ? s.trim_start_s : s.time_origin_s;
     mr.simulation.trace = window(conditioned.trace, t0, s.window_end_s, s.time_origin_s)
                               .with_metadata("segment", s.id);
@@ -126,59 +113,32 @@ RecordedAnalysis analyze_recorded(const Trace& trace, const std::string& source_
     usable.push_back(s.usable && s.kind.has_value());
     cfg.maneuvers.push_back(std::move(mr));
   }
-  // Context (T_d, zeta_d, tau_R) from the file's own doublet and pulse, as in a check.
-  auto first_pass = [](ManeuverPurpose p) {
-    return p == ManeuverPurpose::dutch_roll || p == ManeuverPurpose::roll_mode;
-  };
+  // Context (T_d, zeta_d, tau_R) from the file's own doublet and pulse, as in a check; no
+  // model to fall back on.
   std::optional<criteria::RollPerformanceRequirement> rp;
   if (cr) rp = roll_performance_for(*cr, opt.aircraft_class, opt.category, opt.level);
   if (!rp) rp = criteria::RollPerformanceRequirement{30.0, 2.0};  // the thesis's K
-  sources.resize(cfg.maneuvers.size());
-  auto measure_standard = [&](std::size_t i, const MeasurementContext& ctx) {
-    auto& mr = cfg.maneuvers[i];
-    if (usable[i]) {
-      sources[i] = std::make_unique<TraceMetricSource>(mr.simulation.trace, mr.spec, mr.timing, ctx);
-    } else {
-      sources[i] = std::make_unique<UnusableSource>(
-          segments[i].reason.empty() ? "unclassified input" : segments[i].reason);
-    }
-    for (const auto& q : standard_queries(mr.spec.purpose, rp)) (void)sources[i]->measure(q);
-  };
-  for (std::size_t i = 0; i < cfg.maneuvers.size(); ++i) {
-    if (first_pass(cfg.maneuvers[i].spec.purpose)) measure_standard(i, {});
-  }
-  MeasurementContext ctx;
-  for (std::size_t i = 0; i < cfg.maneuvers.size(); ++i) {
-    if (!first_pass(cfg.maneuvers[i].spec.purpose)) continue;
-    auto* src = dynamic_cast<TraceMetricSource*>(sources[i].get());
-    if (!src) continue;
-    add_trace_context(ctx, src->taken(), cfg.maneuvers[i].spec.id);
-  }
-  // Noisy data: peak times from a least-squares parabola over +- T_d/6 (docs/measurements.md).
-  ctx.peak_fit_half_width_s =
-      ctx.dutch_roll_period_s ? ctx.dutch_roll_period_s->value / 6.0 : opt.peak_fit_half_width_s;
-  cfg.context = ctx;
-  for (std::size_t i = 0; i < cfg.maneuvers.size(); ++i) {
-    if (!first_pass(cfg.maneuvers[i].spec.purpose)) measure_standard(i, ctx);
-  }
-  if (cr) {
-    criteria::GradingContext g;
-    g.aircraft_class = opt.aircraft_class;
-    g.category = opt.category;
-    g.level = opt.level;
-    std::vector<criteria::ManeuverInput> inputs;
-    for (std::size_t i = 0; i < cfg.maneuvers.size(); ++i) {
-      inputs.push_back({cfg.maneuvers[i].spec, sources[i].get()});
-    }
-    cfg.verdicts = criteria::grade(*cr, g, inputs, nullptr);
-  }
-  for (std::size_t i = 0; i < cfg.maneuvers.size(); ++i) {
-    if (auto* src = dynamic_cast<TraceMetricSource*>(sources[i].get())) {
-      cfg.maneuvers[i].measurements = src->taken();
-    } else if (auto* u = dynamic_cast<UnusableSource*>(sources[i].get())) {
-      cfg.maneuvers[i].measurements = u->taken_;
-    }
-  }
+  criteria::GradingContext g;
+  g.aircraft_class = opt.aircraft_class;
+  g.category = opt.category;
+  g.level = opt.level;
+  measure_and_grade(
+      cfg, {},
+      [&](MeasurementContext& ctx) {
+        // Noisy data: peak times from a least-squares parabola over +- T_d/6
+        // (docs/measurements.md).
+        ctx.peak_fit_half_width_s = ctx.dutch_roll_period_s ? ctx.dutch_roll_period_s->value / 6.0
+                                                            : opt.peak_fit_half_width_s;
+      },
+      [&](std::size_t i, const MeasurementContext& ctx) -> std::unique_ptr<ManeuverMetricSource> {
+        const auto& mr = cfg.maneuvers[i];
+        if (!usable[i]) {
+          return std::make_unique<UnavailableMetricSource>(
+              segments[i].reason.empty() ? "unclassified input" : segments[i].reason);
+        }
+        return std::make_unique<TraceMetricSource>(mr.simulation.trace, mr.spec, mr.timing, ctx);
+      },
+      rp, cr, g, nullptr);
   cond.configurations.push_back(std::move(cfg));
   cf.conditions.push_back({});
   cf.conditions.back().condition = cond.condition;

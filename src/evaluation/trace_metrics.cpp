@@ -62,7 +62,8 @@ Measurement TraceMetricSource::measure(const MetricQuery& q) {
 
 namespace {
 void note_context(Measurement& m, const char* what, const std::optional<ContextValue>& v) {
-  if (v) m.provenance.notes.push_back(fmt::format("{} = {:.6g} from {}", what, v->value, v->source));
+  if (v)
+    m.provenance.notes.push_back(fmt::format("{} = {:.6g} from {}", what, v->value, v->source));
 }
 std::optional<double> value_of(const std::optional<ContextValue>& v) {
   return v ? std::optional<double>(v->value) : std::nullopt;
@@ -101,8 +102,8 @@ Measurement TraceMetricSource::compute(const MetricQuery& q) {
                         mm::TprAmplitude::peak_to_peak_swing,
                         "peak-to-peak swings from the input end + 2 tau_R"});
     }
-    ladder.push_back({end, mm::TprAmplitude::peak_to_peak_swing,
-                      "peak-to-peak swings from the input end"});
+    ladder.push_back(
+        {end, mm::TprAmplitude::peak_to_peak_swing, "peak-to-peak swings from the input end"});
     ladder.push_back({end, mm::TprAmplitude::deviation_from_reference,
                       "deviations about zero from the input end (eq 3-1)"});
     mm::DutchRollResult r;
@@ -113,8 +114,8 @@ Measurement TraceMetricSource::compute(const MetricQuery& q) {
       o.amplitude = rung.amplitude;
       r = mm::measure_dutch_roll(trace_, o);
       if (r.damping_ratio.ok()) {
-        for (auto* m : {&r.damping_ratio, &r.natural_frequency, &r.damping_frequency_product,
-                        &r.period}) {
+        for (auto* m :
+             {&r.damping_ratio, &r.natural_frequency, &r.damping_frequency_product, &r.period}) {
           m->provenance.notes.push_back(fmt::format(
               "evaluated with {} (extrema before {:.4g} s discounted){}", rung.description,
               rung.start_s, tried.empty() ? "" : "; not enough extrema for: " + tried));
@@ -283,7 +284,17 @@ void add_trace_context(MeasurementContext& ctx, const std::vector<Measurement>& 
   }
 }
 
-void FixedMetricSource::set(Measurement m) { values_[m.metric] = std::move(m); }
+Measurement UnavailableMetricSource::measure(const MetricQuery& q) {
+  const auto info = mm::find_metric(q.metric);
+  auto m = Measurement::indeterminate(q.metric, info ? std::string(info->unit) : "1",
+                                      "maneuver not usable: " + reason_);
+  taken_.push_back(m);
+  return m;
+}
+
+void FixedMetricSource::set(Measurement m) {
+  values_[m.metric] = std::move(m);
+}
 
 Measurement FixedMetricSource::measure(const MetricQuery& q) {
   if (auto it = values_.find(q.metric); it != values_.end()) return it->second;
@@ -292,16 +303,21 @@ Measurement FixedMetricSource::measure(const MetricQuery& q) {
                                     "not available at configuration level");
 }
 
-std::vector<MetricQuery> standard_queries(
-    ManeuverPurpose purpose, std::optional<criteria::RollPerformanceRequirement> rp) {
+std::vector<MetricQuery> standard_queries(ManeuverPurpose purpose,
+                                          std::optional<criteria::RollPerformanceRequirement> rp) {
   namespace id = mm::metric;
-  auto q = [](std::string_view m) { return MetricQuery{std::string(m), std::nullopt, std::nullopt}; };
+  auto q = [](std::string_view m) {
+    return MetricQuery{std::string(m), std::nullopt, std::nullopt};
+  };
   auto k = [&](std::string_view m) { return MetricQuery{std::string(m), rp, std::nullopt}; };
   switch (purpose) {
     case ManeuverPurpose::dutch_roll:
-      return {q(id::dutch_roll_damping_ratio), q(id::dutch_roll_natural_frequency),
-              q(id::dutch_roll_damping_frequency_product), q(id::dutch_roll_period),
-              q(id::time_to_steady_state), q(id::max_rudder_deflection),
+      return {q(id::dutch_roll_damping_ratio),
+              q(id::dutch_roll_natural_frequency),
+              q(id::dutch_roll_damping_frequency_product),
+              q(id::dutch_roll_period),
+              q(id::time_to_steady_state),
+              q(id::max_rudder_deflection),
               q(id::max_augmentation_rudder_deflection)};
     case ManeuverPurpose::roll_mode:
       return {q(id::roll_mode_time_constant)};
@@ -309,15 +325,19 @@ std::vector<MetricQuery> standard_queries(
       return {q(id::spiral_time_to_double), q(id::spiral_time_to_half)};
     case ManeuverPurpose::large_roll:
       return {q(id::roll_rate_first_minimum_ratio), k(id::bank_angle_at_time),
-              k(id::roll_performance_ratio), q(id::sideslip_at_90deg_bank_change),
-              q(id::max_rudder_deflection), q(id::max_augmentation_rudder_deflection)};
+              k(id::roll_performance_ratio),        q(id::sideslip_at_90deg_bank_change),
+              q(id::max_rudder_deflection),         q(id::max_augmentation_rudder_deflection)};
     case ManeuverPurpose::small_roll:
-      return {q(id::roll_rate_oscillation_ratio), q(id::sideslip_phase),
-              q(id::roll_rate_sideslip_phase), k(id::bank_angle_at_time),
-              k(id::roll_performance_ratio), q(id::sideslip_max_change),
+      return {q(id::roll_rate_oscillation_ratio),
+              q(id::sideslip_phase),
+              q(id::roll_rate_sideslip_phase),
+              k(id::bank_angle_at_time),
+              k(id::roll_performance_ratio),
+              q(id::sideslip_max_change),
               {std::string(id::small_input_bank_change), std::nullopt,
                criteria::BankChangeWindow{1.7, 0.0}},
-              q(id::max_rudder_deflection), q(id::max_augmentation_rudder_deflection)};
+              q(id::max_rudder_deflection),
+              q(id::max_augmentation_rudder_deflection)};
     case ManeuverPurpose::excitation:
     case ManeuverPurpose::custom:
       return {q(id::max_rudder_deflection), q(id::max_augmentation_rudder_deflection)};

@@ -1,13 +1,13 @@
 #include "fqcheck/io/case_file.hpp"
 
 #include <fmt/format.h>
+#include <toml++/toml.h>
 
 #include <charconv>
 #include <cmath>
 #include <fstream>
 #include <set>
 #include <sstream>
-#include <toml++/toml.h>
 
 #include "fqcheck/core/units.hpp"
 #include "fqcheck/measure/metrics.hpp"
@@ -122,8 +122,8 @@ class Reader {
         std::string list;
         for (auto a : allowed) list += (list.empty() ? "" : ", ") + std::string(a);
         const auto& s = k.source();
-        throw InputError({file_, static_cast<long>(s.begin.line),
-                          static_cast<long>(s.begin.column), join(ctx, std::string(k.str()))},
+        throw InputError({file_, static_cast<long>(s.begin.line), static_cast<long>(s.begin.column),
+                          join(ctx, std::string(k.str()))},
                          fmt::format("unknown key (expected one of: {})", list));
       }
     }
@@ -163,7 +163,8 @@ class Reader {
   double require_positive(const toml::table& t, std::string_view key,
                           const std::string& ctx) const {
     const double v = require_number(t, key, ctx);
-    if (!(v > 0.0)) fail(*t.get(key), join(ctx, std::string(key)), fmt::format("must be positive, got {}", v));
+    if (!(v > 0.0))
+      fail(*t.get(key), join(ctx, std::string(key)), fmt::format("must be positive, got {}", v));
     return v;
   }
   std::string string(const toml::node& n, const std::string& key) const {
@@ -184,7 +185,8 @@ class Reader {
     const toml::node* n = t.get(key);
     if (!n) return fallback;
     if (auto b = n->as_boolean()) return b->get();
-    fail(*n, join(ctx, std::string(key)), fmt::format("expected true or false, got {}", type_name(*n)));
+    fail(*n, join(ctx, std::string(key)),
+         fmt::format("expected true or false, got {}", type_name(*n)));
   }
   const toml::table& table(const toml::node& n, const std::string& key) const {
     if (auto t = n.as_table()) return *t;
@@ -204,20 +206,28 @@ class Reader {
       // Syntax check now (names are resolved per condition).
       (void)tokenize_expression(e);
     } else {
-      fail(n, key, fmt::format("expected a number or a parameter expression, got {}", type_name(n)));
+      fail(n, key,
+           fmt::format("expected a number or a parameter expression, got {}", type_name(n)));
     }
     return e;
   }
 
   static std::string type_name(const toml::node& n) {
     switch (n.type()) {
-      case toml::node_type::string: return "a string";
-      case toml::node_type::integer: return "an integer";
-      case toml::node_type::floating_point: return "a number";
-      case toml::node_type::boolean: return "a boolean";
-      case toml::node_type::table: return "a table";
-      case toml::node_type::array: return "an array";
-      default: return "a date/time";
+      case toml::node_type::string:
+        return "a string";
+      case toml::node_type::integer:
+        return "an integer";
+      case toml::node_type::floating_point:
+        return "a number";
+      case toml::node_type::boolean:
+        return "a boolean";
+      case toml::node_type::table:
+        return "a table";
+      case toml::node_type::array:
+        return "an array";
+      default:
+        return "a date/time";
     }
   }
 
@@ -241,9 +251,10 @@ DerivativeTriple read_derivatives(const Reader& rd, const toml::table& t, const 
   for (char axis : {'Y', 'l', 'n'}) {
     for (auto v : kVarNames) {
       std::string key = non_dimensional ? fmt::format("C_{}_{}", axis, v)
-                                        : fmt::format("{}_{}", axis == 'Y'   ? 'Y'
-                                                                   : axis == 'l' ? 'L'
-                                                                                 : 'N',
+                                        : fmt::format("{}_{}",
+                                                      axis == 'Y'   ? 'Y'
+                                                      : axis == 'l' ? 'L'
+                                                                    : 'N',
                                                       v);
       keys.push_back(key);
     }
@@ -303,14 +314,15 @@ ConditionSpec read_condition(const Reader& rd, const toml::table& t, std::size_t
   fc.flight_path_angle_deg = rd.optional_number(t, "flight_path_angle_deg", cctx, 0.0);
   fc.trim_alpha_deg = rd.optional_number(t, "trim_alpha_deg", cctx, 0.0);
   fc.gravity_ft_s2 = rd.optional_number(t, "gravity_ft_s2", cctx, 32.17);
-  if (!(fc.gravity_ft_s2 > 0.0)) rd.fail(*t.get("gravity_ft_s2"), cctx + ".gravity_ft_s2", "must be positive");
+  if (!(fc.gravity_ft_s2 > 0.0))
+    rd.fail(*t.get("gravity_ft_s2"), cctx + ".gravity_ft_s2", "must be positive");
 
   if (const auto* mn = t.get("mass")) {
     const std::string mctx = cctx + ".mass";
     const auto& m = rd.table(*mn, mctx);
     rd.check_keys(m, mctx,
-                  {"density_slug_ft3", "wing_area_ft2", "span_ft", "weight_lb",
-                   "ixx_body_slug_ft2", "izz_body_slug_ft2", "ixz_body_slug_ft2", "source"});
+                  {"density_slug_ft3", "wing_area_ft2", "span_ft", "weight_lb", "ixx_body_slug_ft2",
+                   "izz_body_slug_ft2", "ixz_body_slug_ft2", "source"});
     MassProperties mp;
     mp.density_slug_ft3 = rd.require_positive(m, "density_slug_ft3", mctx);
     mp.wing_area_ft2 = rd.require_positive(m, "wing_area_ft2", mctx);
@@ -320,8 +332,7 @@ ConditionSpec read_condition(const Reader& rd, const toml::table& t, std::size_t
     mp.body_axes.iz_slug_ft2 = rd.require_positive(m, "izz_body_slug_ft2", mctx);
     mp.body_axes.ixz_slug_ft2 = rd.optional_number(m, "ixz_body_slug_ft2", mctx, 0.0);
     c.mass = mp;
-    c.stability_inertias =
-        stability_axis_inertias(mp.body_axes, fc.trim_alpha_deg / deg_per_rad);
+    c.stability_inertias = stability_axis_inertias(mp.body_axes, fc.trim_alpha_deg / deg_per_rad);
     if (!(c.stability_inertias->ix_slug_ft2 > 0.0 && c.stability_inertias->iz_slug_ft2 > 0.0 &&
           c.stability_inertias->ix_slug_ft2 * c.stability_inertias->iz_slug_ft2 >
               c.stability_inertias->ixz_slug_ft2 * c.stability_inertias->ixz_slug_ft2)) {
@@ -343,12 +354,13 @@ ConditionSpec read_condition(const Reader& rd, const toml::table& t, std::size_t
   if (form == "non_dimensional") {
     if (!c.mass) rd.fail(t, cctx + ".mass", "non-dimensional derivatives need a [mass] table");
     if (d.get("primed") || d.get("axes")) {
-      rd.fail(d, dctx, "non-dimensional derivatives are stability-axis; 'primed'/'axes' do not apply");
+      rd.fail(d, dctx,
+              "non-dimensional derivatives are stability-axis; 'primed'/'axes' do not apply");
     }
     NonDimensionalDerivatives nd;
     static_cast<DerivativeTriple&>(nd) = read_derivatives(rd, d, dctx, true, factor);
-    const auto dim = dimensionalise(nd, *c.mass, *c.stability_inertias, fc.true_airspeed_ft_s,
-                                    fc.gravity_ft_s2);
+    const auto dim =
+        dimensionalise(nd, *c.mass, *c.stability_inertias, fc.true_airspeed_ft_s, fc.gravity_ft_s2);
     fc.derivatives = prime(dim, *c.stability_inertias);
     fc.axes = DerivativeAxes::stability;
     c.derivative_form = fmt::format("non-dimensional {}, stability axes", unit);
@@ -371,12 +383,12 @@ ConditionSpec read_condition(const Reader& rd, const toml::table& t, std::size_t
       if (!c.mass) {
         rd.fail(d, dctx, "unprimed derivatives need the inertias of a [mass] table to prime them");
       }
-      const Inertias in = fc.axes == DerivativeAxes::body ? c.mass->body_axes
-                                                          : *c.stability_inertias;
+      const Inertias in =
+          fc.axes == DerivativeAxes::body ? c.mass->body_axes : *c.stability_inertias;
       fc.derivatives = prime(dim, in);
     }
-    c.derivative_form = fmt::format("dimensional {}, {}, {} axes", unit,
-                                    primed ? "primed" : "unprimed", axes);
+    c.derivative_form =
+        fmt::format("dimensional {}, {}, {} axes", unit, primed ? "primed" : "unprimed", axes);
   } else {
     rd.fail(*d.get("form"), dctx + ".form",
             fmt::format("unknown derivative form '{}' (expected non_dimensional or dimensional)",
@@ -420,7 +432,8 @@ std::vector<double> read_polynomial(const Reader& rd, const toml::node& n, const
   std::vector<double> out;
   const auto& a = rd.array(n, key);
   if (a.empty()) rd.fail(n, key, "a polynomial needs at least one coefficient");
-  for (std::size_t i = 0; i < a.size(); ++i) out.push_back(rd.number(*a.get(i), fmt::format("{}[{}]", key, i)));
+  for (std::size_t i = 0; i < a.size(); ++i)
+    out.push_back(rd.number(*a.get(i), fmt::format("{}[{}]", key, i)));
   return out;
 }
 
@@ -462,7 +475,8 @@ BlockSpec read_block(const Reader& rd, const toml::table& b, const std::string& 
   const std::string type = rd.require_string(b, "type", ctx);
   s.output_unit = rd.optional_string(b, "output_unit", ctx, "1");
   if (!lookup_unit(s.output_unit)) {
-    rd.fail(*b.get("output_unit"), ctx + ".output_unit", fmt::format("unknown unit '{}'", s.output_unit));
+    rd.fail(*b.get("output_unit"), ctx + ".output_unit",
+            fmt::format("unknown unit '{}'", s.output_unit));
   }
   s.inputs = read_inputs(rd, b, ctx);
   if (type == "transfer_function") {
@@ -474,9 +488,13 @@ BlockSpec read_block(const Reader& rd, const toml::table& b, const std::string& 
     const bool zpk = b.get("zeros") || b.get("poles");
     if (poly && zpk) rd.fail(b, ctx, "give numerator/denominator or gain/zeros/poles, not both");
     if (poly) {
-      if (b.get("gain")) rd.fail(*b.get("gain"), ctx + ".gain", "'gain' goes with zeros/poles; scale the numerator instead");
-      s.transfer_function.numerator = read_polynomial(rd, rd.require(b, "numerator", ctx), ctx + ".numerator");
-      s.transfer_function.denominator = read_polynomial(rd, rd.require(b, "denominator", ctx), ctx + ".denominator");
+      if (b.get("gain"))
+        rd.fail(*b.get("gain"), ctx + ".gain",
+                "'gain' goes with zeros/poles; scale the numerator instead");
+      s.transfer_function.numerator =
+          read_polynomial(rd, rd.require(b, "numerator", ctx), ctx + ".numerator");
+      s.transfer_function.denominator =
+          read_polynomial(rd, rd.require(b, "denominator", ctx), ctx + ".denominator");
     } else {
       const double gain = rd.require_number(b, "gain", ctx);
       std::vector<std::complex<double>> zeros, poles;
@@ -517,8 +535,8 @@ ConfigurationSpec read_configuration(const Reader& rd, const toml::table& t, std
   const std::string ictx = fmt::format("configuration[{}]", index);
   rd.check_keys(t, ictx,
                 {"id", "name", "description", "block", "rudder_output", "aileron_output",
-                 "accelerometer_station_ft", "accelerometer_side_force_only", "parameters",
-                 "note", "source"});
+                 "accelerometer_station_ft", "accelerometer_side_force_only", "parameters", "note",
+                 "source"});
   ConfigurationSpec c;
   c.where = rd.at(t, ictx);
   c.id = rd.require_string(t, "id", ictx);
@@ -532,7 +550,8 @@ ConfigurationSpec read_configuration(const Reader& rd, const toml::table& t, std
   } else {
     c.accelerometer_station_ft = {"0", c.where};
   }
-  c.accelerometer_side_force_only = rd.optional_bool(t, "accelerometer_side_force_only", ctx, false);
+  c.accelerometer_side_force_only =
+      rd.optional_bool(t, "accelerometer_side_force_only", ctx, false);
   if (const auto* pn = t.get("parameters")) {
     for (const auto& [k, v] : rd.table(*pn, ctx + ".parameters")) {
       c.default_parameters[std::string(k.str())] =
@@ -556,7 +575,8 @@ ConfigurationSpec read_configuration(const Reader& rd, const toml::table& t, std
     for (const auto& b : c.blocks) found = found || b.id == *out;
     if (!found) {
       const char* key = out == &c.rudder_output ? "rudder_output" : "aileron_output";
-      rd.fail(*t.get(key), ctx + "." + key, fmt::format("'{}' is not a block of this configuration", *out));
+      rd.fail(*t.get(key), ctx + "." + key,
+              fmt::format("'{}' is not a block of this configuration", *out));
     }
   }
   if (!c.blocks.empty() && c.rudder_output.empty() && c.aileron_output.empty()) {
@@ -597,7 +617,8 @@ CaseFile parse_table(const toml::table& root, const std::string& name) {
   if (const auto* f = root.get("format")) {
     const std::string fmt_ = rd.string(*f, "format");
     if (fmt_ != "fqcheck-case/1") {
-      rd.fail(*f, "format", fmt::format("unsupported case format '{}' (expected fqcheck-case/1)", fmt_));
+      rd.fail(*f, "format",
+              fmt::format("unsupported case format '{}' (expected fqcheck-case/1)", fmt_));
     }
   }
   const auto& ac = rd.table(rd.require(root, "aircraft", ""), "aircraft");
@@ -643,7 +664,8 @@ CaseFile parse_table(const toml::table& root, const std::string& name) {
   if (const auto* pn = root.get("published")) {
     const auto& a = rd.array(*pn, "published");
     for (std::size_t i = 0; i < a.size(); ++i) {
-      c.published.push_back(read_published(rd, rd.table(*a.get(i), fmt::format("published[{}]", i)), i));
+      c.published.push_back(
+          read_published(rd, rd.table(*a.get(i), fmt::format("published[{}]", i)), i));
       const auto& p = c.published.back();
       (void)c.condition(p.condition);
       (void)c.configuration(p.configuration);
@@ -687,9 +709,9 @@ CaseFile parse_case(std::string_view text, const std::string& source_name) {
     root = toml::parse(text, source_name);
   } catch (const toml::parse_error& e) {
     const auto& s = e.source();
-    throw InputError({source_name, static_cast<long>(s.begin.line),
-                      static_cast<long>(s.begin.column), ""},
-                     fmt::format("TOML syntax error: {}", e.description()));
+    throw InputError(
+        {source_name, static_cast<long>(s.begin.line), static_cast<long>(s.begin.column), ""},
+        fmt::format("TOML syntax error: {}", e.description()));
   }
   return parse_table(root, source_name);
 }

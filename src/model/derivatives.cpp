@@ -6,12 +6,18 @@ namespace fqcheck {
 
 std::string_view derivative_variable_name(DerivativeVariable v) {
   switch (v) {
-    case DerivativeVariable::beta: return "beta";
-    case DerivativeVariable::betadot: return "betadot";
-    case DerivativeVariable::p: return "p";
-    case DerivativeVariable::r: return "r";
-    case DerivativeVariable::da: return "da";
-    case DerivativeVariable::dr: return "dr";
+    case DerivativeVariable::beta:
+      return "beta";
+    case DerivativeVariable::betadot:
+      return "betadot";
+    case DerivativeVariable::p:
+      return "p";
+    case DerivativeVariable::r:
+      return "r";
+    case DerivativeVariable::da:
+      return "da";
+    case DerivativeVariable::dr:
+      return "dr";
   }
   return "?";
 }

@@ -62,9 +62,9 @@ class Cells {
   std::vector<std::string> notes_;
 };
 
-std::optional<double> published(const CaseFile& c, const std::string& cond,
-                                const std::string& cfg, const std::string& maneuver,
-                                std::string_view metric, std::string* source = nullptr) {
+std::optional<double> published(const CaseFile& c, const std::string& cond, const std::string& cfg,
+                                const std::string& maneuver, std::string_view metric,
+                                std::string* source = nullptr) {
   for (const auto& p : c.published) {
     if (p.condition != cond || p.configuration != cfg) continue;
     if (!p.maneuver.empty() && p.maneuver != maneuver) continue;
@@ -84,10 +84,14 @@ std::string pub(const CaseFile& c, const std::string& cond, const std::string& c
 
 std::string status_cell(const criteria::Verdict& v) {
   switch (v.status) {
-    case criteria::VerdictStatus::pass: return "pass";
-    case criteria::VerdictStatus::fail: return "**FAIL**";
-    case criteria::VerdictStatus::indeterminate: return "_indeterminate_";
-    case criteria::VerdictStatus::not_applicable: return "n/a";
+    case criteria::VerdictStatus::pass:
+      return "pass";
+    case criteria::VerdictStatus::fail:
+      return "**FAIL**";
+    case criteria::VerdictStatus::indeterminate:
+      return "_indeterminate_";
+    case criteria::VerdictStatus::not_applicable:
+      return "n/a";
   }
   return "?";
 }
@@ -149,8 +153,9 @@ std::string condition_page(const evaluation::CheckResult& r, const CaseResult& c
 
   // Eigenvalues.
   out += "## Modes of the linear model (eigenvalues)\n\n";
-  out += "| configuration | Dutch roll zeta_d | omega_nd (rad/s) | zeta_d omega_nd (rad/s) | "
-         "roll tau_R (s) | spiral | other oscillatory modes (omega_n / zeta) |\n";
+  out +=
+      "| configuration | Dutch roll zeta_d | omega_nd (rad/s) | zeta_d omega_nd (rad/s) | "
+      "roll tau_R (s) | spiral | other oscillatory modes (omega_n / zeta) |\n";
   out += "|---|---|---|---|---|---|---|\n";
   for (const auto& cfg : cond.configurations) {
     const auto* dr = modal::find_mode(cfg.modes, modal::ModeKind::dutch_roll);
@@ -166,33 +171,36 @@ std::string condition_page(const evaluation::CheckResult& r, const CaseResult& c
     std::string others;
     for (const auto& m : cfg.modes.modes) {
       if (m.kind == modal::ModeKind::coupled_oscillatory) {
-        others += fmt::format("{}{} / {}", others.empty() ? "" : "; ",
-                              num(m.natural_frequency_rad_s),
-                              m.damping_ratio ? num(*m.damping_ratio) : "-");
+        others +=
+            fmt::format("{}{} / {}", others.empty() ? "" : "; ", num(m.natural_frequency_rad_s),
+                        m.damping_ratio ? num(*m.damping_ratio) : "-");
       }
     }
-    out += fmt::format("| {} | {} | {} | {} | {} | {} | {} |\n", cfg.name,
-                       dr && dr->damping_ratio ? num(*dr->damping_ratio) : "-",
-                       dr ? num(dr->natural_frequency_rad_s) : "-",
-                       dr && dr->damping_ratio ? num(*dr->damping_ratio * dr->natural_frequency_rad_s)
-                                               : "-",
-                       roll && roll->time_constant_s ? num(*roll->time_constant_s) : "-",
-                       spiral_text, others.empty() ? "-" : others);
+    out += fmt::format(
+        "| {} | {} | {} | {} | {} | {} | {} |\n", cfg.name,
+        dr && dr->damping_ratio ? num(*dr->damping_ratio) : "-",
+        dr ? num(dr->natural_frequency_rad_s) : "-",
+        dr && dr->damping_ratio ? num(*dr->damping_ratio * dr->natural_frequency_rad_s) : "-",
+        roll && roll->time_constant_s ? num(*roll->time_constant_s) : "-", spiral_text,
+        others.empty() ? "-" : others);
   }
 
   // Dutch roll.
   out += "\n## Dutch roll: 5-deg rudder doublet (thesis Tables V, VIII, XII)\n\n";
-  out += "| configuration | zeta | omega_n (rad/s) | zeta omega_n (rad/s) | T_d (s) | time to "
-         "steady state (s) | max rudder (deg) | max SAS rudder (deg) | thesis zeta | thesis "
-         "omega_n | thesis zeta omega_n |\n";
+  out +=
+      "| configuration | zeta | omega_n (rad/s) | zeta omega_n (rad/s) | T_d (s) | time to "
+      "steady state (s) | max rudder (deg) | max SAS rudder (deg) | thesis zeta | thesis "
+      "omega_n | thesis zeta omega_n |\n";
   out += "|---|---|---|---|---|---|---|---|---|---|---|\n";
   for (const auto& cfg : cond.configurations) {
     for (const auto* m : by_purpose(cfg, ManeuverPurpose::dutch_roll)) {
       out += fmt::format(
           "| {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} |\n", cfg.name,
-          cells.value(m, id::dutch_roll_damping_ratio), cells.value(m, id::dutch_roll_natural_frequency),
-          cells.value(m, id::dutch_roll_damping_frequency_product), cells.value(m, id::dutch_roll_period),
-          cells.value(m, id::time_to_steady_state), cells.value(m, id::max_rudder_deflection),
+          cells.value(m, id::dutch_roll_damping_ratio),
+          cells.value(m, id::dutch_roll_natural_frequency),
+          cells.value(m, id::dutch_roll_damping_frequency_product),
+          cells.value(m, id::dutch_roll_period), cells.value(m, id::time_to_steady_state),
+          cells.value(m, id::max_rudder_deflection),
           cells.value(m, id::max_augmentation_rudder_deflection),
           pub(cf, fc.id, cfg.id, m->spec.id, id::dutch_roll_damping_ratio),
           pub(cf, fc.id, cfg.id, m->spec.id, id::dutch_roll_natural_frequency),
@@ -201,11 +209,13 @@ std::string condition_page(const evaluation::CheckResult& r, const CaseResult& c
   }
 
   // Large inputs.
-  out += "\n## Large aileron inputs: steps from -45 deg bank, removed at a 90-deg bank change "
-         "(thesis Tables VI, IX, XIII)\n\n";
-  out += "| delta_a (deg) | configuration | P2 % of P1 | phi(t) (deg) | K | beta at 90 deg (deg) | "
-         "beta / K (deg) | input removed at (s) | thesis P2 % | thesis phi(2 s) | thesis K | "
-         "thesis beta |\n";
+  out +=
+      "\n## Large aileron inputs: steps from -45 deg bank, removed at a 90-deg bank change "
+      "(thesis Tables VI, IX, XIII)\n\n";
+  out +=
+      "| delta_a (deg) | configuration | P2 % of P1 | phi(t) (deg) | K | beta at 90 deg (deg) | "
+      "beta / K (deg) | input removed at (s) | thesis P2 % | thesis phi(2 s) | thesis K | "
+      "thesis beta |\n";
   out += "|---|---|---|---|---|---|---|---|---|---|---|---|\n";
   std::vector<std::string> large_ids, small_ids;
   if (!cond.configurations.empty()) {
@@ -223,11 +233,12 @@ std::string condition_page(const evaluation::CheckResult& r, const CaseResult& c
       const double beta = cells.raw(m, id::sideslip_at_90deg_bank_change);
       const double k = cells.raw(m, id::roll_performance_ratio);
       out += fmt::format(
-          "| {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} |\n", num(m->spec.magnitude_deg),
-          cfg.name, cells.value(m, id::roll_rate_first_minimum_ratio),
+          "| {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} |\n",
+          num(m->spec.magnitude_deg), cfg.name, cells.value(m, id::roll_rate_first_minimum_ratio),
           cells.value(m, id::bank_angle_at_time), cells.value(m, id::roll_performance_ratio),
           cells.value(m, id::sideslip_at_90deg_bank_change), num(std::abs(beta) / k),
-          std::isfinite(m->simulation.input_removed_s) ? num(m->simulation.input_removed_s, 4) : "-",
+          std::isfinite(m->simulation.input_removed_s) ? num(m->simulation.input_removed_s, 4)
+                                                       : "-",
           pub(cf, fc.id, cfg.id, mid, id::roll_rate_first_minimum_ratio),
           pub(cf, fc.id, cfg.id, mid, id::bank_angle_at_time),
           pub(cf, fc.id, cfg.id, mid, id::roll_performance_ratio),
@@ -237,9 +248,10 @@ std::string condition_page(const evaluation::CheckResult& r, const CaseResult& c
 
   // Small inputs.
   out += "\n## Small aileron inputs: steps from wings level (thesis Tables VII, X, XIV)\n\n";
-  out += "| delta_a (deg) | configuration | p_osc/p_av | psi_beta (deg) | angle p/beta (deg) | "
-         "phi(t) (deg) | K | Delta beta_max (deg) | Delta beta_max / K (deg) | thesis p_osc/p_av | "
-         "thesis psi_beta | thesis angle p/beta | thesis Delta beta_max |\n";
+  out +=
+      "| delta_a (deg) | configuration | p_osc/p_av | psi_beta (deg) | angle p/beta (deg) | "
+      "phi(t) (deg) | K | Delta beta_max (deg) | Delta beta_max / K (deg) | thesis p_osc/p_av | "
+      "thesis psi_beta | thesis angle p/beta | thesis Delta beta_max |\n";
   out += "|---|---|---|---|---|---|---|---|---|---|---|---|---|\n";
   for (const auto& mid : small_ids) {
     for (const auto& cfg : cond.configurations) {
@@ -263,12 +275,15 @@ std::string condition_page(const evaluation::CheckResult& r, const CaseResult& c
           pub(cf, fc.id, cfg.id, mid, id::sideslip_max_change));
     }
   }
-  out += "\n\"#\" = not measured in the thesis: \"parameters meet requirements regardless of value\".\n";
+  out +=
+      "\n\"#\" = not measured in the thesis: \"parameters meet requirements regardless of "
+      "value\".\n";
 
   // Roll mode and spiral.
   out += "\n## Roll mode and spiral (thesis Ch. IV)\n\n";
-  out += "| configuration | tau_R from the trace (s) | tau_R eigenvalue (s) | spiral time to double "
-         "(s) | spiral time to half (s) | thesis tau_R (s) |\n";
+  out +=
+      "| configuration | tau_R from the trace (s) | tau_R eigenvalue (s) | spiral time to double "
+      "(s) | spiral time to half (s) | thesis tau_R (s) |\n";
   out += "|---|---|---|---|---|---|\n";
   for (const auto& cfg : cond.configurations) {
     const auto rm = by_purpose(cfg, ManeuverPurpose::roll_mode);
@@ -276,18 +291,18 @@ std::string condition_page(const evaluation::CheckResult& r, const CaseResult& c
     const auto* roll = modal::find_mode(cfg.modes, modal::ModeKind::roll);
     const ManeuverResult* r0 = rm.empty() ? nullptr : rm.front();
     const ManeuverResult* s0 = sp.empty() ? nullptr : sp.front();
-    out += fmt::format("| {} | {} | {} | {} | {} | {} |\n", cfg.name,
-                       cells.value(r0, id::roll_mode_time_constant),
-                       roll && roll->time_constant_s ? num(*roll->time_constant_s) : "-",
-                       cells.value(s0, id::spiral_time_to_double),
-                       cells.value(s0, id::spiral_time_to_half),
-                       r0 ? pub(cf, fc.id, cfg.id, r0->spec.id, id::roll_mode_time_constant) : "");
+    out += fmt::format(
+        "| {} | {} | {} | {} | {} | {} |\n", cfg.name, cells.value(r0, id::roll_mode_time_constant),
+        roll && roll->time_constant_s ? num(*roll->time_constant_s) : "-",
+        cells.value(s0, id::spiral_time_to_double), cells.value(s0, id::spiral_time_to_half),
+        r0 ? pub(cf, fc.id, cfg.id, r0->spec.id, id::roll_mode_time_constant) : "");
   }
 
   // Compliance matrix.
   out += fmt::format("\n## Compliance matrix ({}, Level {})\n\n", r.criteria_spec, r.level);
-  out += "Cell: verdict, value, comparator, limit, (margin: positive passes by that much). "
-         "Details of each verdict follow.\n\n";
+  out +=
+      "Cell: verdict, value, comparator, limit, (margin: positive passes by that much). "
+      "Details of each verdict follow.\n\n";
   out += "| requirement |";
   std::string rule = "|---|";
   for (const auto& cfg : cond.configurations) {
@@ -301,15 +316,17 @@ std::string condition_page(const evaluation::CheckResult& r, const CaseResult& c
       out += fmt::format("| {} {} |", v0.paragraph, v0.title);
       for (const auto& cfg : cond.configurations) {
         for (const auto& v : cfg.verdicts) {
-          if (v.aggregate && v.requirement_id == v0.requirement_id) out += " " + matrix_cell(v) + " |";
+          if (v.aggregate && v.requirement_id == v0.requirement_id)
+            out += " " + matrix_cell(v) + " |";
         }
       }
       out += "\n";
     }
   }
   out += "\n### Verdict details\n\n";
-  out += "| requirement | configuration | maneuver | verdict | value | limit | margin | Level "
-         "achieved | notes |\n";
+  out +=
+      "| requirement | configuration | maneuver | verdict | value | limit | margin | Level "
+      "achieved | notes |\n";
   out += "|---|---|---|---|---|---|---|---|---|\n";
   for (const auto& cfg : cond.configurations) {
     for (const auto& v : cfg.verdicts) {
@@ -321,8 +338,9 @@ std::string condition_page(const evaluation::CheckResult& r, const CaseResult& c
       }
       out += fmt::format("| {} {} | {} | {} | {} | {} {} | {} {} | {} | {} | {} |\n", v.spec,
                          v.paragraph, cfg.name, v.aggregate ? "**all**" : v.maneuver_id,
-                         status_cell(v), num(v.value), v.unit, criteria::comparator_symbol(v.comparator),
-                         num(v.limit), num(v.margin), level_text(v), notes);
+                         status_cell(v), num(v.value), v.unit,
+                         criteria::comparator_symbol(v.comparator), num(v.limit), num(v.margin),
+                         level_text(v), notes);
     }
   }
   out += cells.footnotes();
@@ -331,12 +349,13 @@ std::string condition_page(const evaluation::CheckResult& r, const CaseResult& c
 
 std::string index_page(const evaluation::CheckResult& r, const CaseResult& c) {
   const auto& cf = c.case_file;
-  std::string out = fmt::format("# {}: flying-qualities compliance ({})\n\n", cf.aircraft_name,
-                                r.criteria_spec);
+  std::string out =
+      fmt::format("# {}: flying-qualities compliance ({})\n\n", cf.aircraft_name, r.criteria_spec);
   out += header(r, c) + "\n";
   out += fmt::format("Class {}. {}\n\n", aircraft_class_name(cf.aircraft_class), cf.description);
-  out += "| flight condition | configuration | gated | pass | fail | indeterminate | not "
-         "applicable |\n|---|---|---|---|---|---|---|\n";
+  out +=
+      "| flight condition | configuration | gated | pass | fail | indeterminate | not "
+      "applicable |\n|---|---|---|---|---|---|---|\n";
   for (const auto& cond : c.conditions) {
     for (const auto& cfg : cond.configurations) {
       int counts[4] = {0, 0, 0, 0};
@@ -363,7 +382,8 @@ std::string index_page(const evaluation::CheckResult& r, const CaseResult& c) {
       out += fmt::format("| {} {} |", v0.paragraph, v0.title);
       for (const auto& cfg : cond.configurations) {
         for (const auto& v : cfg.verdicts) {
-          if (v.aggregate && v.requirement_id == v0.requirement_id) out += " " + status_cell(v) + " |";
+          if (v.aggregate && v.requirement_id == v0.requirement_id)
+            out += " " + status_cell(v) + " |";
         }
       }
       out += "\n";

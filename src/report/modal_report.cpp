@@ -55,8 +55,8 @@ std::string format_modal_table(const std::vector<ConfigurationModal>& results) {
                                     : fmt::format("{:.5g}", m.real_part_per_s);
       out += fmt::format("  {:<26} {:>22} {:>9} {:>10} {:>10} {:>10} {:>10}\n",
                          modal::mode_kind_name(m.kind), ev, opt(m.damping_ratio),
-                         fmt::format("{:.4g}", m.natural_frequency_rad_s),
-                         opt(m.time_constant_s), opt(m.time_to_half_s), opt(m.time_to_double_s));
+                         fmt::format("{:.4g}", m.natural_frequency_rad_s), opt(m.time_constant_s),
+                         opt(m.time_to_half_s), opt(m.time_to_double_s));
     }
     if (const auto* dr = modal::find_mode(r.analysis, modal::ModeKind::dutch_roll)) {
       out += fmt::format("  Dutch roll |phi/beta| = {}, omega_n^2 |phi/beta| = {} (rad/s)^2\n",

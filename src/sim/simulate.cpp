@@ -6,8 +6,8 @@
 #include <cmath>
 #include <functional>
 #include <limits>
-#include <memory>
 #include <map>
+#include <memory>
 #include <stdexcept>
 #include <unsupported/Eigen/MatrixFunctions>
 
@@ -67,7 +67,7 @@ class Plant {
     Vec w(static_cast<Eigen::Index>(regime.size()));
     for (std::size_t i = 0; i < regime.size(); ++i) {
       const auto& sat = s_.saturations[i];
-      w(static_cast<Eigen::Index>(i)) = regime[i] == 0   ? saturation_input(i, x, u)
+      w(static_cast<Eigen::Index>(i)) = regime[i] == 0  ? saturation_input(i, x, u)
                                         : regime[i] > 0 ? sat.upper
                                                         : sat.lower;
     }
@@ -113,8 +113,9 @@ struct EventSet {
     for (std::size_t i = 0; i < regime.size(); ++i) {
       const auto& sat = plant->system().saturations[i];
       const double v = plant->saturation_input(i, x, u);
-      if (regime[i] == 0 ? (v > sat.upper || v < sat.lower)
-                         : regime[i] > 0 ? v < sat.upper : v > sat.lower) {
+      if (regime[i] == 0  ? (v > sat.upper || v < sat.lower)
+          : regime[i] > 0 ? v < sat.upper
+                          : v > sat.lower) {
         return true;
       }
     }
@@ -163,8 +164,8 @@ class Propagator {
   std::size_t steps = 0;
 
  protected:
-  static void record(Recorder& rec, const Dynamics& d, double t_from, double t_to,
-                     bool inclusive, const std::function<Vec(double)>& state_at) {
+  static void record(Recorder& rec, const Dynamics& d, double t_from, double t_to, bool inclusive,
+                     const std::function<Vec(double)>& state_at) {
     while (rec.next < rec.n_samples) {
       const double ts = rec.sample_time(rec.next);
       if (ts < t_from - 1e-9) {
@@ -185,8 +186,8 @@ class OdeintPropagator : public Propagator {
  public:
   OdeintPropagator(const Plant& plant, const SimulationOptions& o) : plant_(plant), opt_(o) {}
 
-  IntervalResult run(const Dynamics& d, const EventSet& ev, double t0, const Vec& x0,
-                     double t_end, bool final_interval, Recorder& rec) override {
+  IntervalResult run(const Dynamics& d, const EventSet& ev, double t0, const Vec& x0, double t_end,
+                     bool final_interval, Recorder& rec) override {
     namespace ode = boost::numeric::odeint;
     using State = std::vector<double>;
     const auto n = x0.size();
@@ -237,8 +238,8 @@ class ExactPropagator : public Propagator {
  public:
   ExactPropagator(const Plant& plant, const SimulationOptions& o) : plant_(plant), opt_(o) {}
 
-  IntervalResult run(const Dynamics& d, const EventSet& ev, double t0, const Vec& x0,
-                     double t_end, bool final_interval, Recorder& rec) override {
+  IntervalResult run(const Dynamics& d, const EventSet& ev, double t0, const Vec& x0, double t_end,
+                     bool final_interval, Recorder& rec) override {
     const auto n = x0.size();
     // Augmented matrix [[M, c], [0, 0]]: its exponential gives x(h) = E11 x0 + E12.
     Mat Aug = Mat::Zero(n + 1, n + 1);
@@ -392,8 +393,7 @@ SimulationResult simulate(const ClosedLoopSystem& system, const ManeuverSpec& m,
     auto r = prop->run(dyn, ev, t, x, t_end, final_interval, rec);
     x = r.x;
     t = r.t;
-    if (r.fired && ev.stop_rule &&
-        std::abs(x(phi_index) - phi0_state) >= ev.stop_change - 1e-9) {
+    if (r.fired && ev.stop_rule && std::abs(x(phi_index) - phi0_state) >= ev.stop_change - 1e-9) {
       input_removed = true;
       result.input_removed_s = t;
     }

@@ -17,8 +17,8 @@ struct RunResult {
 
 // Runs `fqcheck ARGS` in the source directory (so relative paths match the README).
 inline RunResult run_fqcheck(const std::string& args) {
-  const std::string cmd = std::string("cd '") + FQCHECK_SOURCE_DIR + "' && '" + FQCHECK_BINARY +
-                          "' " + args + " 2>&1";
+  const std::string cmd =
+      std::string("cd '") + FQCHECK_SOURCE_DIR + "' && '" + FQCHECK_BINARY + "' " + args + " 2>&1";
   RunResult r;
   FILE* p = ::popen(cmd.c_str(), "r");
   if (!p) return r;

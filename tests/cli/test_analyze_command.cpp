@@ -44,7 +44,8 @@ TEST_CASE("a simulated doublet and step round-trip through simulate and analyze"
   const auto csv = dir / "doublet.csv";
   auto r = run_fqcheck(
       "simulate cases/mc135.toml --condition power_approach --config basic --maneuver "
-      "rudder_doublet_5 --start 3 --csv '" + csv.string() + "'");
+      "rudder_doublet_5 --start 3 --csv '" +
+      csv.string() + "'");
   REQUIRE(r.status == 0);
   const auto json = dir / "a.json";
   r = run_fqcheck("analyze '" + csv.string() +
@@ -57,8 +58,8 @@ TEST_CASE("a simulated doublet and step round-trip through simulate and analyze"
   CHECK_THAT(r.out, Catch::Contains("3.3.1.1 Lateral-directional oscillations (Dutch roll): fail"));
   CHECK(fs::exists(dir / "doublet" / "README.md"));
   CHECK(fs::exists(json));
-  const auto missing_class = run_fqcheck("analyze '" + csv.string() +
-                                         "' --criteria criteria/mil-f-8785a.toml");
+  const auto missing_class =
+      run_fqcheck("analyze '" + csv.string() + "' --criteria criteria/mil-f-8785a.toml");
   CHECK(missing_class.status == 2);
   CHECK_THAT(missing_class.out, Catch::Contains("--class and --category"));
 }

@@ -28,8 +28,9 @@ TEST_CASE("the basic airframe fails the Dutch-roll requirement in all three cond
           "[cli][mc135]") {
   const auto dir = fresh_temp_dir("check-json");
   const auto json_path = dir / "r.json";
-  const auto r = run_fqcheck("check cases/mc135.toml --criteria criteria/mil-f-8785a.toml --json '" +
-                             json_path.string() + "' --quiet");
+  const auto r =
+      run_fqcheck("check cases/mc135.toml --criteria criteria/mil-f-8785a.toml --json '" +
+                  json_path.string() + "' --quiet");
   REQUIRE(r.status == 1);  // the basic airframe is gated by default and fails
   const auto j = nlohmann::json::parse(read_file(json_path));
   std::size_t seen = 0;
@@ -67,7 +68,7 @@ TEST_CASE("every verdict is consistent with its value, comparator and limit", "[
             if (!v.at("value").is_number() || !v.at("limit").is_number()) continue;
             const double value = v.at("value"), limit = v.at("limit");
             const std::string cmp = v.at("comparator");
-            const bool ok = cmp == ">=" ? value >= limit
+            const bool ok = cmp == ">="   ? value >= limit
                             : cmp == "<=" ? value <= limit
                             : cmp == ">"  ? value > limit
                                           : value < limit;
@@ -94,8 +95,9 @@ TEST_CASE("every verdict is consistent with its value, comparator and limit", "[
 TEST_CASE("MIL-F-8785C grading reports Levels", "[cli][mc135]") {
   const auto dir = fresh_temp_dir("check-8785c");
   const auto json_path = dir / "r.json";
-  const auto r = run_fqcheck("check cases/mc135.toml --criteria criteria/mil-f-8785c.toml --json '" +
-                             json_path.string() + "' --quiet");
+  const auto r =
+      run_fqcheck("check cases/mc135.toml --criteria criteria/mil-f-8785c.toml --json '" +
+                  json_path.string() + "' --quiet");
   REQUIRE((r.status == 0 || r.status == 1));
   const auto j = nlohmann::json::parse(read_file(json_path));
   std::size_t with_level = 0;
@@ -130,18 +132,15 @@ TEST_CASE("bad inputs give exit 2 with a located message and leave existing repo
   const auto dir = fresh_temp_dir("check-bad");
   fs::create_directories(dir / "mc135");
   const std::string sentinel = "previous report\n";
-  {
-    std::ofstream(dir / "mc135" / "README.md") << sentinel;
-  }
+  { std::ofstream(dir / "mc135" / "README.md") << sentinel; }
   const auto bad_case = dir / "bad.toml";
   {
-    std::ofstream(bad_case) << "format = \"fqcheck-case/1\"\n[aircraft]\nname = \"x\"\nclass = \"III\"\n"
-                               "[[condition]]\nid = \"c\"\ncategory = \"B\"\ntrue_airspeed_ft_s = -5\n";
+    std::ofstream(bad_case)
+        << "format = \"fqcheck-case/1\"\n[aircraft]\nname = \"x\"\nclass = \"III\"\n"
+           "[[condition]]\nid = \"c\"\ncategory = \"B\"\ntrue_airspeed_ft_s = -5\n";
   }
   const auto bad_criteria = dir / "bad-criteria.toml";
-  {
-    std::ofstream(bad_criteria) << "schema = \"fqcheck-criteria/1\"\n[[requirement]\nid = 1\n";
-  }
+  { std::ofstream(bad_criteria) << "schema = \"fqcheck-criteria/1\"\n[[requirement]\nid = 1\n"; }
   struct Case {
     std::string args, expect;
   };

@@ -17,10 +17,10 @@ std::complex<double> realization_response(const SisoRealization& r, std::complex
 
 TEST_CASE("realisation reproduces the transfer function's frequency response", "[control]") {
   const TransferFunction cases[] = {
-      {{14152.1}, {1.0, 164.6, 14152.1}},                                  // gyro
-      TransferFunction::from_gain_zeros_poles(7.23, {0.0}, {-0.435, -1.54}),  // rate filter
+      {{14152.1}, {1.0, 164.6, 14152.1}},                                            // gyro
+      TransferFunction::from_gain_zeros_poles(7.23, {0.0}, {-0.435, -1.54}),         // rate filter
       TransferFunction::from_gain_zeros_poles(2.463e5, {}, {-30.3, -50.0, -150.0}),  // servo
-      {{2.0, 3.0, 1.0}, {1.0, 4.0, 5.0}},                                  // biproper
+      {{2.0, 3.0, 1.0}, {1.0, 4.0, 5.0}},                                            // biproper
       TransferFunction::constant(3.5),
       TransferFunction::washout(2.0, 1.5),
   };
@@ -43,8 +43,7 @@ TEST_CASE("named blocks have their documented gains", "[control]") {
   CHECK(servo.evaluate(0.0).real() == Approx(1.084).epsilon(1e-3));
 }
 
-TEST_CASE("complex roots must be paired; improper transfer functions are rejected",
-          "[control]") {
+TEST_CASE("complex roots must be paired; improper transfer functions are rejected", "[control]") {
   CHECK_THROWS_AS(polynomial_from_roots({{-1.0, 2.0}}), std::invalid_argument);
   CHECK(polynomial_from_roots({{-1.0, 2.0}, {-1.0, -2.0}}) == std::vector<double>{1.0, 2.0, 5.0});
   CHECK_THROWS_AS(realize({{1.0, 0.0, 0.0}, {1.0, 1.0}}), std::invalid_argument);

@@ -24,7 +24,8 @@ Roots airframe_roots(const CaseFile& c, const std::string& cond) {
     if (l.imag() > 0.1) r.dutch_roll = l;
     if (std::abs(l.imag()) < 1e-12) {
       if (l.real() < -0.3) r.roll = l.real();
-      if (std::abs(l.real()) < 1e-9) r.heading = l.real();
+      if (std::abs(l.real()) < 1e-9)
+        r.heading = l.real();
       else if (std::abs(l.real()) < 0.1 && std::abs(l.real()) < spiral_mag) {
         spiral_mag = std::abs(l.real());
         r.spiral = l.real();
@@ -103,12 +104,11 @@ TEST_CASE("lateral-acceleration gains a_y/delta_r at the Table XV stations withi
     const char* cond;
     double station_ft, gain;
   };
-  const Row rows[] = {{"cruise1", -47, 41.3},        {"cruise1", 0, 16.68},
-                      {"cruise1", 20, 6.2},          {"cruise1", 30, 0.964},
-                      {"cruise2", -47, 58.12},       {"cruise2", 0, 18.73},
-                      {"cruise2", 20, 1.96},         {"cruise2", 30, -6.42},
-                      {"power_approach", -47, 26.29}, {"power_approach", 0, 10.55},
-                      {"power_approach", 20, 3.85},  {"power_approach", 30, 0.50}};
+  const Row rows[] = {
+      {"cruise1", -47, 41.3},       {"cruise1", 0, 16.68},        {"cruise1", 20, 6.2},
+      {"cruise1", 30, 0.964},       {"cruise2", -47, 58.12},      {"cruise2", 0, 18.73},
+      {"cruise2", 20, 1.96},        {"cruise2", 30, -6.42},       {"power_approach", -47, 26.29},
+      {"power_approach", 0, 10.55}, {"power_approach", 20, 3.85}, {"power_approach", 30, 0.50}};
   for (const auto& row : rows) {
     INFO(row.cond << " l_x = " << row.station_ft);
     // The augmentation is strictly proper, so the closed loop keeps the airframe's

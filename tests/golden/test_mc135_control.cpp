@@ -34,8 +34,8 @@ TEST_CASE("YD closed loop, Cruise 1, K_F = .219: the roots of eq 2-22 within 2 %
   const auto roots = closed_loop_roots(c, "cruise1", "yd");
   // Thesis eq 2-22 (l. 659). The spiral root "-.009" is printed to one digit (model -0.0074):
   // it is checked to the printed precision instead.
-  const std::complex<double> thesis[] = {{-.605, .768}, {-.74, 0}, {-30.5, 0}, {-49.9, 0},
-                                         {-150, 0},     {-.3, .7}};
+  const std::complex<double> thesis[] = {{-.605, .768}, {-.74, 0}, {-30.5, 0},
+                                         {-49.9, 0},    {-150, 0}, {-.3, .7}};
   for (auto t : thesis) {
     INFO("thesis root " << t);
     CHECK(nearest_relative(roots, t) < 0.02);
@@ -101,8 +101,7 @@ TEST_CASE("Power Approach K_A = 538: upper pair omega_n 2.1 with K_F on the blen
   // mc135-control.md section 5: the only number the thesis gives for this locus; reproduced
   // only with K_F after the blend (2.133 full a_y).
   const auto c = load_case(source_path("cases/mc135.toml"));
-  const auto roots =
-      closed_loop_roots(c, "power_approach", "sas", {{"K_A", 538.0}, {"K_S", 1.0}});
+  const auto roots = closed_loop_roots(c, "power_approach", "sas", {{"K_A", 538.0}, {"K_S", 1.0}});
   double upper = 0;
   for (auto r : roots) {
     if (r.imag() > 0.2 && std::abs(r) < 5.0) upper = std::max(upper, std::abs(r));

@@ -87,8 +87,8 @@ TEST_CASE("simulated 1-deg aileron steps give the program's quick-check values w
     const char* cond;
     double p2_p1, dbmax_deg;
   };
-  const Row rows[] = {{"cruise1", 0.7979, 0.07231}, {"cruise2", 0.71, 0.021},
-                      {"power_approach", 0.06419, 0.2247}};
+  const Row rows[] = {
+      {"cruise1", 0.7979, 0.07231}, {"cruise2", 0.71, 0.021}, {"power_approach", 0.06419, 0.2247}};
   for (const auto& row : rows) {
     INFO(row.cond);
     auto m = parse_maneuver_spec("aileron-step:1");

@@ -17,8 +17,7 @@ double peak(const std::vector<double>& v) {
 }
 }  // namespace
 
-TEST_CASE("odeint agrees with the exact zero-order-hold solution to 1e-6 of each peak",
-          "[sim]") {
+TEST_CASE("odeint agrees with the exact zero-order-hold solution to 1e-6 of each peak", "[sim]") {
   const auto c = load_case(source_path("cases/mc135.toml"));
   std::size_t compared = 0;
   for (const auto& cond : c.conditions) {
@@ -128,4 +127,3 @@ TEST_CASE("bank-and-release starts from the disturbed bank with controls free", 
   // Convergent spiral (root -0.00935): bank below 20 deg after 60 s.
   CHECK(std::abs(r.trace.values("phi").back()) < 20.0);
 }
-

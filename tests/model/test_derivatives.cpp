@@ -16,7 +16,8 @@ TEST_CASE("stability-axis inertias reproduce the printed IX, IZ, IXZ", "[model]"
                       {4.00e6, 8.75e6, 3.0, 0.4013e7, 0.8737e7, -0.2483e6},
                       {2.80e6, 7.70e6, 3.0, 0.2813e7, 0.7687e7, -0.2561e6}};
   for (const auto& r : rows) {
-    const auto s = stability_axis_inertias({r.ixb, r.izb, 0.0}, r.alpha_deg * 3.14159265358979 / 180);
+    const auto s =
+        stability_axis_inertias({r.ixb, r.izb, 0.0}, r.alpha_deg * 3.14159265358979 / 180);
     CHECK(s.ix_slug_ft2 == Approx(r.ix).epsilon(2e-4));
     CHECK(s.iz_slug_ft2 == Approx(r.iz).epsilon(2e-4));
     CHECK(s.ixz_slug_ft2 == Approx(r.ixz).epsilon(3e-4));

@@ -8,10 +8,10 @@
 namespace fqcheck {
 
 struct SourceLocation {
-  std::string file;    // path as given by the user; empty when not from a file
-  long line = 0;       // 1-based; 0 when unknown
-  long column = 0;     // 1-based; 0 when unknown
-  std::string key;     // dotted key or field/column name; empty when not applicable
+  std::string file;  // path as given by the user; empty when not from a file
+  long line = 0;     // 1-based; 0 when unknown
+  long column = 0;   // 1-based; 0 when unknown
+  std::string key;   // dotted key or field/column name; empty when not applicable
 };
 
 // "file:line:column: key: message" (missing parts are left out).

@@ -32,36 +32,36 @@ enum class ManeuverKind {
 
 enum class ControlAxis { aileron, rudder, none };
 
-std::string_view maneuver_kind_name(ManeuverKind k);      // "rudder-doublet", ...
+std::string_view maneuver_kind_name(ManeuverKind k);                 // "rudder-doublet", ...
 bool parse_maneuver_kind(std::string_view name, ManeuverKind& out);  // accepts - or _
 ControlAxis control_axis(ManeuverKind k);
 
 // What a maneuver is flown for: the measurements taken on it (and the requirements that use
 // them) are selected by purpose.
 enum class ManeuverPurpose {
-  dutch_roll,         // rudder doublet: zeta, omega_n, time to steady state (Req. 1)
-  roll_mode,          // aileron pulse: roll-mode time constant (Req. 2)
-  spiral,             // bank and release: time to double (Req. 3)
-  large_roll,         // 20/15-deg steps from -45 deg, held to a 90-deg bank change (Req. 4, 6)
-  small_roll,         // 6/4/2-deg steps from wings level (Req. 5, 7)
-  excitation,         // 30-deg aileron doublet: qualitative, time histories only
-  custom,             // user-defined; measured with every applicable measurement
+  dutch_roll,  // rudder doublet: zeta, omega_n, time to steady state (Req. 1)
+  roll_mode,   // aileron pulse: roll-mode time constant (Req. 2)
+  spiral,      // bank and release: time to double (Req. 3)
+  large_roll,  // 20/15-deg steps from -45 deg, held to a 90-deg bank change (Req. 4, 6)
+  small_roll,  // 6/4/2-deg steps from wings level (Req. 5, 7)
+  excitation,  // 30-deg aileron doublet: qualitative, time histories only
+  custom,      // user-defined; measured with every applicable measurement
 };
 std::string_view maneuver_purpose_name(ManeuverPurpose p);
 bool parse_maneuver_purpose(std::string_view name, ManeuverPurpose& out);
 
 struct ManeuverSpec {
-  std::string id;                 // unique within a plan, e.g. "aileron_step_6"
+  std::string id;  // unique within a plan, e.g. "aileron_step_6"
   ManeuverKind kind = ManeuverKind::rudder_doublet;
   ManeuverPurpose purpose = ManeuverPurpose::custom;
-  double magnitude_deg = 0.0;     // control deflection; unused for bank_release
+  double magnitude_deg = 0.0;  // control deflection; unused for bank_release
   double start_s = 0.0;
   double hold_s = std::numeric_limits<double>::infinity();
   double second_hold_s = 0.0;     // doublets only
   double initial_bank_deg = 0.0;  // bank angle at t = 0 (other states zero: trimmed)
   double stop_bank_change_deg = std::numeric_limits<double>::quiet_NaN();  // NaN = no stop rule
-  double duration_s = 30.0;       // length of the simulated record
-  std::string note;               // which choices the thesis leaves open, and the one made
+  double duration_s = 30.0;  // length of the simulated record
+  std::string note;          // which choices the thesis leaves open, and the one made
 };
 
 // The thesis's test plan with every open timing named (docs/test-plan.md):

@@ -18,15 +18,15 @@ namespace fqcheck {
 // Canonical channel names used by the simulator and expected by measurements by default.
 // Units are fqcheck's canonical ones (core/units.hpp).
 namespace channels {
-inline constexpr std::string_view sideslip = "beta";             // deg, + wind from the right
-inline constexpr std::string_view roll_rate = "p";               // deg/s, + right wing down
-inline constexpr std::string_view yaw_rate = "r";                // deg/s, + nose right
-inline constexpr std::string_view bank = "phi";                  // deg, + right wing down
-inline constexpr std::string_view heading = "psi";               // deg
-inline constexpr std::string_view lateral_acceleration = "ay";   // ft/s^2 at the accelerometer
-inline constexpr std::string_view aileron = "delta_a";           // deg, + right aileron up
-inline constexpr std::string_view rudder = "delta_r";            // deg, total, + trailing edge left
-inline constexpr std::string_view rudder_pilot = "delta_r_pilot";  // deg, pilot's part
+inline constexpr std::string_view sideslip = "beta";            // deg, + wind from the right
+inline constexpr std::string_view roll_rate = "p";              // deg/s, + right wing down
+inline constexpr std::string_view yaw_rate = "r";               // deg/s, + nose right
+inline constexpr std::string_view bank = "phi";                 // deg, + right wing down
+inline constexpr std::string_view heading = "psi";              // deg
+inline constexpr std::string_view lateral_acceleration = "ay";  // ft/s^2 at the accelerometer
+inline constexpr std::string_view aileron = "delta_a";          // deg, + right aileron up
+inline constexpr std::string_view rudder = "delta_r";           // deg, total, + trailing edge left
+inline constexpr std::string_view rudder_pilot = "delta_r_pilot";       // deg, pilot's part
 inline constexpr std::string_view rudder_augmentation = "delta_r_sas";  // deg, augmentation part
 }  // namespace channels
 

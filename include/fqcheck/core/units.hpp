@@ -14,9 +14,9 @@ namespace fqcheck {
 enum class Dimension { time, angle, angular_rate, acceleration, length, speed, dimensionless };
 
 struct UnitInfo {
-  std::string canonical;   // canonical unit of the dimension, e.g. "deg/s"
+  std::string canonical;  // canonical unit of the dimension, e.g. "deg/s"
   Dimension dimension;
-  double to_canonical;     // value_in_canonical = value * to_canonical
+  double to_canonical;  // value_in_canonical = value * to_canonical
 };
 
 // Recognised spellings (case-sensitive except where noted in the implementation):

@@ -8,6 +8,8 @@
 // Category, the Level asked for. T_d, zeta_d and tau_R for the maneuvers that need them come
 // from the configuration's rudder-doublet and aileron-pulse traces (evaluation/trace_metrics.hpp),
 // else from the eigenvalues; |phi/beta|_d from the eigenvector of the Dutch-roll mode.
+#include <functional>
+#include <memory>
 #include <optional>
 #include <string>
 #include <vector>
@@ -64,6 +66,24 @@ struct CheckResult {
   // True when every verdict of every gated configuration is pass or not_applicable.
   bool gated_pass() const;
 };
+
+// Measures a configuration's maneuvers and grades them (shared by check and analyze):
+//   1. the rudder doublet(s) and aileron pulse(s) with `first_pass` context (the model's
+//      eigenvalues in a check, nothing for recorded data);
+//   2. the context for the others: trace values from step 1 (add_trace_context), then
+//      `complete` fills what is still missing (eigenvalues; recorded-data peak fitting);
+//   3. every other maneuver's standard measurements with that context;
+//   4. grading (if `criteria` is given) with the same sources, so every number is taken once.
+// `make_source(i, context)` builds maneuver i's source. Fills cfg.context,
+// cfg.maneuvers[i].measurements and cfg.verdicts.
+using SourceFactory =
+    std::function<std::unique_ptr<ManeuverMetricSource>(std::size_t, const MeasurementContext&)>;
+void measure_and_grade(ConfigurationResult& cfg, const MeasurementContext& first_pass,
+                       const std::function<void(MeasurementContext&)>& complete,
+                       const SourceFactory& make_source,
+                       std::optional<criteria::RollPerformanceRequirement> roll_performance,
+                       const criteria::Criteria* criteria, const criteria::GradingContext& grading,
+                       criteria::MetricSource* condition_source);
 
 CaseResult check_case(const CaseFile& c, const criteria::Criteria& criteria,
                       const CheckOptions& options);

@@ -44,14 +44,19 @@ struct ManeuverTiming {
 // The timing rules above; `input_removed_s` is the simulator's stop-rule time (NaN if none).
 ManeuverTiming maneuver_timing(const ManeuverSpec& spec, double input_removed_s);
 
-class TraceMetricSource : public criteria::MetricSource {
+// A metric source that remembers what it was asked (for reports and JSON).
+class ManeuverMetricSource : public criteria::MetricSource {
+ public:
+  // Every measurement taken so far, in query order.
+  virtual const std::vector<measure::Measurement>& taken() const = 0;
+};
+
+class TraceMetricSource : public ManeuverMetricSource {
  public:
   TraceMetricSource(const Trace& trace, ManeuverSpec spec, ManeuverTiming timing,
                     MeasurementContext context);
   measure::Measurement measure(const criteria::MetricQuery& query) override;
-
-  // Every measurement taken so far, in query order (for reports and JSON).
-  const std::vector<measure::Measurement>& taken() const { return taken_; }
+  const std::vector<measure::Measurement>& taken() const override { return taken_; }
   const ManeuverTiming& timing() const { return timing_; }
 
  private:
@@ -61,6 +66,19 @@ class TraceMetricSource : public criteria::MetricSource {
   ManeuverTiming timing_;
   MeasurementContext context_;
   std::vector<std::pair<criteria::MetricQuery, measure::Measurement>> cache_;
+  std::vector<measure::Measurement> taken_;
+};
+
+// A maneuver whose data cannot be measured (a recorded segment across a gap, an
+// unclassified input): every metric indeterminate with the reason.
+class UnavailableMetricSource : public ManeuverMetricSource {
+ public:
+  explicit UnavailableMetricSource(std::string reason) : reason_(std::move(reason)) {}
+  measure::Measurement measure(const criteria::MetricQuery& query) override;
+  const std::vector<measure::Measurement>& taken() const override { return taken_; }
+
+ private:
+  std::string reason_;
   std::vector<measure::Measurement> taken_;
 };
 

@@ -31,7 +31,7 @@ using ParameterSet = std::map<std::string, double>;
 
 // A number or a product/quotient of numbers and parameter names, e.g. "K_S * K_A / 0.219".
 struct ParameterExpression {
-  std::string text;            // as written (for messages and provenance)
+  std::string text;  // as written (for messages and provenance)
   SourceLocation where;
   double evaluate(const ParameterSet& p) const;  // throws InputError for an unknown name
 };
@@ -41,8 +41,8 @@ struct BlockSpec {
   BlockType type = BlockType::gain;
   std::vector<SignalRef> inputs;
   TransferFunction transfer_function;
-  ParameterExpression gain;        // gain blocks
-  ParameterExpression limit_deg;   // saturation blocks (symmetric, deg)
+  ParameterExpression gain;       // gain blocks
+  ParameterExpression limit_deg;  // saturation blocks (symmetric, deg)
   std::string output_unit = "1";
   SourceLocation where;
 };
@@ -53,7 +53,7 @@ struct ConfigurationSpec {
   std::string rudder_output, aileron_output;
   ParameterExpression accelerometer_station_ft;  // default "0"
   bool accelerometer_side_force_only = false;
-  ParameterSet default_parameters;               // used where a condition does not set them
+  ParameterSet default_parameters;  // used where a condition does not set them
   SourceLocation where;
 };
 

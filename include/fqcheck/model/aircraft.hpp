@@ -23,16 +23,16 @@ enum class DerivativeAxes { stability, body };
 // Derivatives are held as dimensional, primed values per radian (the form the equations of
 // motion use); case files may give them in other forms (model/derivatives.hpp converts).
 struct FlightCondition {
-  std::string id;                     // e.g. "cruise1"
-  std::string name;                   // e.g. "Cruise 1"
+  std::string id;    // e.g. "cruise1"
+  std::string name;  // e.g. "Cruise 1"
   FlightPhaseCategory category = FlightPhaseCategory::B;
-  double true_airspeed_ft_s = 0.0;    // U0
-  double altitude_ft = 0.0;           // informative: only the density enters the equations
-  double flight_path_angle_deg = 0.0; // gamma0; theta0 = gamma0 in stability axes
-  double trim_alpha_deg = 0.0;        // alpha0: body to stability axes
-  double gravity_ft_s2 = 32.17;       // Appendix D program input G
+  double true_airspeed_ft_s = 0.0;     // U0
+  double altitude_ft = 0.0;            // informative: only the density enters the equations
+  double flight_path_angle_deg = 0.0;  // gamma0; theta0 = gamma0 in stability axes
+  double trim_alpha_deg = 0.0;         // alpha0: body to stability axes
+  double gravity_ft_s2 = 32.17;        // Appendix D program input G
   DerivativeAxes axes = DerivativeAxes::stability;
-  PrimedDerivatives derivatives;      // in `axes`, per rad
+  PrimedDerivatives derivatives;  // in `axes`, per rad
 };
 
 }  // namespace fqcheck

@@ -9,8 +9,8 @@
 namespace fqcheck {
 
 struct InputSegment {
-  double start_s = 0.0;            // segment applies on [start_s, next segment's start_s)
-  std::array<double, 2> pilot{};   // [delta_a_pilot, delta_r_pilot] in rad
+  double start_s = 0.0;           // segment applies on [start_s, next segment's start_s)
+  std::array<double, 2> pilot{};  // [delta_a_pilot, delta_r_pilot] in rad
 };
 
 // Breakpoints of the maneuver's inputs, first segment at t = 0. The stop rule (removal at a

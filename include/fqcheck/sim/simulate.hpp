@@ -43,7 +43,7 @@ struct SimulationOptions {
 struct ClippedInterval {
   std::string saturation;  // block id
   double start_s = 0.0, end_s = 0.0;
-  int side = 0;            // +1 upper limit, -1 lower limit
+  int side = 0;  // +1 upper limit, -1 lower limit
 };
 
 struct SimulationResult {
