@@ -114,14 +114,13 @@ TEST_CASE("MIL-F-8785C grading reports Levels", "[cli][mc135]") {
   CHECK(with_level > 20);
 }
 
-TEST_CASE("gating narrows the exit status to the named configurations", "[cli]") {
-  // Power Approach: the SAS passes every MIL-F-8785A requirement, the basic airframe does not.
-  const auto ok = run_fqcheck(
-      "check cases/mc135.toml --criteria criteria/mil-f-8785a.toml --gate sas --quiet "
-      "--json /dev/null");
-  // Cruise SAS results include indeterminate and failing verdicts, so gating the SAS alone
-  // still fails the whole case; an unknown gate is a usage error.
-  CHECK(ok.status == 1);
+TEST_CASE("gate ids are checked; gated failures set exit 1", "[cli]") {
+  // The cruise SAS has an indeterminate p_osc/p_av and (Cruise 2) a failing Dutch roll, so
+  // gating the SAS alone still exits 1 (tests/evaluation/test_check_case.cpp shows a gate that
+  // passes); an unknown gate is a usage error.
+  const auto sas = run_fqcheck(
+      "check cases/mc135.toml --criteria criteria/mil-f-8785a.toml --gate sas --quiet");
+  CHECK(sas.status == 1);
   const auto bad = run_fqcheck("check cases/mc135.toml --gate nosuch --quiet");
   CHECK(bad.status == 2);
   CHECK_THAT(bad.out, Catch::Contains("no configuration 'nosuch'"));
