@@ -199,6 +199,7 @@ Measurement TraceMetricSource::compute(const MetricQuery& q) {
     o.extrema.parabola_half_width_s = context_.peak_fit_half_width_s;
     o.dutch_roll_period_s = value_of(context_.dutch_roll_period_s);
     o.roll_mode_time_constant_s = value_of(context_.roll_mode_time_constant_s);
+    o.remove_roll_subsidence_from_p = true;
     if (context_.dutch_roll_period_s && context_.dutch_roll_damping_ratio) {
       const double z = context_.dutch_roll_damping_ratio->value;
       if (z > -1.0 && z < 1.0) {

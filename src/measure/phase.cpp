@@ -54,15 +54,42 @@ bool solve(std::array<std::array<double, N>, N> a, std::array<double, N> b,
 }
 
 struct Line {
-  double a = 0, b = 0, t_ref = 0;  // a + b (t - t_ref)
-  double at(double t) const { return a + b * (t - t_ref); }
+  double a = 0, b = 0, t_ref = 0;  // a + b (t - t_ref) [+ c e^{-decay (t - t_ref)}]
+  double c = 0, decay_per_s = 0;
+  double at(double t) const {
+    return a + b * (t - t_ref) + (c != 0.0 ? c * std::exp(-decay_per_s * (t - t_ref)) : 0.0);
+  }
 };
 
-// Least-squares line over [from, to], jointly with a damped sinusoid when omega > 0.
-std::optional<Line> ramp_line(const Signal& s, double from, double to, double omega, double sigma) {
+// Least-squares line over [from, to], jointly with a damped sinusoid when omega > 0. With
+// roll_decay_per_s > 0 the trend also carries the roll subsidence c e^{-t/tau_R} (used for
+// roll rate after a step, whose non-oscillatory part is far from straight within a few tau_R).
+std::optional<Line> ramp_line(const Signal& s, double from, double to, double omega, double sigma,
+                              double roll_decay_per_s = 0.0) {
   auto r = samples_in(s, from, to);
   if (!r || r->count() < 6) return std::nullopt;
   const double scale = std::max(to - from, 1e-9);
+  if (omega > 0 && roll_decay_per_s > 0 && r->count() >= 8) {
+    std::array<std::array<double, 5>, 5> m{};
+    std::array<double, 5> rhs{}, x{};
+    for (std::size_t i = r->first; i <= r->last; ++i) {
+      const double tt = s.time_s[i] - from;
+      const double env = std::exp(-sigma * tt);
+      const std::array<double, 5> f = {1.0, tt / scale, env * std::cos(omega * tt),
+                                       env * std::sin(omega * tt),
+                                       std::exp(-roll_decay_per_s * tt)};
+      for (int j = 0; j < 5; ++j) {
+        rhs[j] += f[j] * s.values[i];
+        for (int k = 0; k < 5; ++k) m[j][k] += f[j] * f[k];
+      }
+    }
+    if (solve<5>(m, rhs, x)) {
+      Line l{x[0], x[1] / scale, from};
+      l.c = x[4];
+      l.decay_per_s = roll_decay_per_s;
+      return l;
+    }
+  }
   if (omega > 0) {
     std::array<std::array<double, 4>, 4> m{};
     std::array<double, 4> rhs{}, x{};
@@ -106,9 +133,10 @@ struct Component {
 
 // Dutch-roll component of s over [from, end] and its first extremum of `kind`.
 Component component_peak(const Signal& s, double from, double omega, double sigma,
-                         ExtremumKind kind, const ExtremumOptions& eo) {
+                         ExtremumKind kind, const ExtremumOptions& eo,
+                         double roll_decay_per_s = 0.0) {
   Component c;
-  auto line = ramp_line(s, from, s.end_s(), omega, sigma);
+  auto line = ramp_line(s, from, s.end_s(), omega, sigma, roll_decay_per_s);
   if (!line) {
     c.reason = make_reason(reason::too_few_samples, "fewer than 6 samples in the search window");
     return c;
@@ -138,7 +166,7 @@ struct Setup {
   std::string reason;  // empty when ok
   Provenance prov;
   std::optional<Signal> beta, p;
-  double t_search = NAN, period = NAN, omega = NAN, sigma = 0;
+  double t_search = NAN, period = NAN, omega = NAN, sigma = 0, tau = NAN;
   ExtremumKind kind = ExtremumKind::peak;
 };
 
@@ -202,6 +230,7 @@ Setup setup(const Trace& trace, const PhaseOptions& o, bool need_p, const char* 
         "roll rate)");
   }
   detail::param(prov, "roll_mode_time_constant_s", tau);
+  st.tau = tau;
   st.t_search = o.input_start_s + o.roll_mode_time_constants_to_skip * tau;
   detail::param(prov, "search_start_s", st.t_search);
   prov.window_start_s = st.t_search;
@@ -302,7 +331,14 @@ Measurement angle_impl(const Trace& trace, const PhaseOptions& o) {
   auto& prov = st.prov;
   auto cb = component_peak(*st.beta, st.t_search, st.omega, st.sigma, st.kind, o.extrema);
   if (!cb.ok) return Measurement::indeterminate(std::string(id), "deg", cb.reason, prov);
-  auto cp = component_peak(*st.p, st.t_search, st.omega, st.sigma, st.kind, o.extrema);
+  // Roll rate: its trend after a step still carries the roll subsidence; it is fitted with
+  // the line (e^{-t/tau_R}), so that the Dutch-roll component's peak is not shifted by it.
+  const bool subsidence = o.remove_roll_subsidence_from_p && st.tau > 0;
+  auto cp = component_peak(*st.p, st.t_search, st.omega, st.sigma, st.kind, o.extrema,
+                           subsidence ? 1.0 / st.tau : 0.0);
+  if (subsidence) {
+    prov.notes.push_back("roll-rate trend fitted as line + c e^{-t/tau_R} (roll subsidence)");
+  }
   if (!cp.ok) return Measurement::indeterminate(std::string(id), "deg", cp.reason, prov);
   detail::point(prov, "t_beta", cb.t_peak, cb.value + cb.line.at(cb.t_peak), st.beta->channel);
   detail::point(prov, "t_p", cp.t_peak, cp.value + cp.line.at(cp.t_peak), st.p->channel);

@@ -3,6 +3,8 @@
 #include <catch2/catch.hpp>
 #include <cmath>
 
+#include "fqcheck/criteria/loader.hpp"
+#include "fqcheck/evaluation/check_case.hpp"
 #include "fqcheck/evaluation/trace_metrics.hpp"
 #include "fqcheck/io/case_file.hpp"
 #include "fqcheck/measure/large_input.hpp"
@@ -104,5 +106,41 @@ TEST_CASE("simulated 1-deg aileron steps give the program's quick-check values w
     const auto db = measure::measure_sideslip_max_change(sim.trace, so);
     REQUIRE(db.ok());
     CHECK(std::abs(db.value) == Approx(row.dbmax_deg).epsilon(0.02));
+  }
+}
+
+TEST_CASE("psi_beta and angle p/beta of the basic airframe: Appendix D and the eigenvector",
+          "[golden][measure]") {
+  // Program PSIB (mc135-airframe.md 6.5): C1 -219.3, C2 -266.4, PA about -221 (+-1); ANGLE
+  // P/B = PSIP - PSIB: C1 122.0, C2 127.6; for PA the Dutch-roll eigenvector gives 151.4.
+  // Measured through the check's pipeline (context from the doublet and pulse), on the
+  // 6-deg step: the linear response scales, its phases do not.
+  auto c = load_case(source_path("cases/mc135.toml"));
+  c.configurations = {c.configuration("basic")};
+  const auto cr = criteria::load_criteria(source_path("criteria/mil-f-8785a.toml"));
+  const auto r = evaluation::check_case(c, cr, {});
+  struct Row {
+    const char* cond;
+    double psi_beta, angle_p_beta;
+  };
+  const Row rows[] = {{"cruise1", -219.3, 122.0}, {"cruise2", -266.4, 127.6},
+                      {"power_approach", -221.0, 151.4}};
+  for (const auto& row : rows) {
+    INFO(row.cond);
+    const evaluation::ManeuverResult* step = nullptr;
+    for (const auto& cond : r.conditions) {
+      if (cond.condition.id != row.cond) continue;
+      for (const auto& m : cond.configurations.front().maneuvers) {
+        if (m.spec.id == "aileron_step_6") step = &m;
+      }
+    }
+    REQUIRE(step);
+    double psi = NAN, angle = NAN;
+    for (const auto& x : step->measurements) {
+      if (x.metric == id::sideslip_phase && x.ok()) psi = x.value;
+      if (x.metric == id::roll_rate_sideslip_phase && x.ok()) angle = x.value;
+    }
+    CHECK(psi == Approx(row.psi_beta).margin(3.0));
+    CHECK(angle == Approx(row.angle_p_beta).margin(5.0));
   }
 }

@@ -100,3 +100,29 @@ TEST_CASE("phase failure paths", "[phase]") {
   o.roll_mode_time_constant_s = 30.0;
   CHECK(reason_code(measure_sideslip_phase(tr, o).reason) == reason::window_outside_record);
 }
+
+TEST_CASE("roll subsidence in p: the optional exponential trend recovers angle p/beta",
+          "[phase]") {
+  // After a step the roll rate's non-oscillatory part is p_ss (1 - e^{-t/tau_R}) plus a slow
+  // ramp; a straight line leaves the subsidence in the "Dutch-roll component" and moves its
+  // peak. Same phases as a lightly damped Dutch roll (T_d = 7 s, zeta = 0.02).
+  const double td = 7.0, tau = 1.6, zeta = 0.02, w = 2 * kPi / td;
+  const double psi_b = -220.0, lead = 122.0;
+  auto osc = [&](double t, double phase_deg, double amp) {
+    return amp * std::exp(-zeta * w * t) * std::cos(w * t + phase_deg * kPi / 180.0);
+  };
+  auto beta = [&](double t) { return osc(t, psi_b, 0.1) + 0.01 * t; };
+  auto p = [&](double t) { return osc(t, psi_b + lead, 0.15) + 1.0 - std::exp(-t / tau) + 0.005 * t; };
+  auto tr = test::make_trace(0, 20, 100, {{"beta", "deg", beta}, {"p", "deg/s", p}});
+  PhaseOptions o;
+  o.dutch_roll_period_s = td;
+  o.roll_mode_time_constant_s = tau;
+  o.dutch_roll_decay_rate_1_s = zeta * w;
+  const auto plain = measure_roll_rate_sideslip_phase(tr, o);
+  o.remove_roll_subsidence_from_p = true;
+  const auto fitted = measure_roll_rate_sideslip_phase(tr, o);
+  REQUIRE(plain.ok());
+  REQUIRE(fitted.ok());
+  CHECK(std::abs(angdiff(fitted.value, lead)) < 2.0);
+  CHECK(std::abs(angdiff(plain.value, lead)) > 5.0);  // the bias the option removes
+}

@@ -43,6 +43,11 @@ struct PhaseOptions {
   // line; when absent it is estimated from the log ratio of the ramp-removed extrema, which
   // is noise-sensitive on recorded data.
   std::optional<double> dutch_roll_decay_rate_1_s;
+  // angle p/beta: fit the roll-rate trend as line + c e^{-t/tau_R} (the roll subsidence that
+  // follows a step), not a line alone. Off by default (the thesis's ramp line); with it the
+  // MC-135 basic airframe gives 124 / 128 / 149 deg against the eigenvector's 122 / 128 /
+  // 151, without it 83 / 108 / 139.
+  bool remove_roll_subsidence_from_p = false;
   double roll_mode_time_constants_to_skip = 1.0;
   RollDirection direction = RollDirection::right;
   ExtremumOptions extrema{};
