@@ -28,10 +28,15 @@ TEST_CASE("the basic airframe fails the Dutch-roll requirement in all three cond
           "[cli][mc135]") {
   const auto dir = fresh_temp_dir("check-json");
   const auto json_path = dir / "r.json";
+  const auto junit_path = dir / "r.xml";
   const auto r =
       run_fqcheck("check cases/mc135.toml --criteria criteria/mil-f-8785a.toml --json '" +
-                  json_path.string() + "' --quiet");
+                  json_path.string() + "' --junit '" + junit_path.string() + "' --quiet");
   REQUIRE(r.status == 1);  // the basic airframe is gated by default and fails
+  // The JUnit file of the real run is well-formed XML (a real parser, libxml2's xmllint).
+  REQUIRE(std::system("command -v xmllint > /dev/null") == 0);
+  CHECK(std::system(("xmllint --noout '" + junit_path.string() + "'").c_str()) == 0);
+  CHECK(read_file(junit_path).find("<failure") != std::string::npos);
   const auto j = nlohmann::json::parse(read_file(json_path));
   std::size_t seen = 0;
   for (const auto& c : j.at("cases")) {
