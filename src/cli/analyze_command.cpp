@@ -1,5 +1,6 @@
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <filesystem>
 #include <iostream>
 
@@ -60,6 +61,10 @@ int run_analyze(const AnalyzeArgs& a) {
     opt.category = *c;
   }
   opt.level = a.level.value_or(1);
+  if (cr && std::find(cr->levels.begin(), cr->levels.end(), opt.level) == cr->levels.end()) {
+    throw InputError({*a.criteria_file, 0, 0, "--level"},
+                     fmt::format("Level {} is not defined by these criteria", opt.level));
+  }
 
   auto analysis = evaluation::analyze_recorded(trace, a.trace_file, cr ? &*cr : nullptr, opt);
   evaluation::CheckResult result;

@@ -55,8 +55,9 @@ int run_check(const CheckArgs& a) {
   // Load every input before writing anything: a bad input leaves existing outputs intact.
   std::vector<CaseFile> cases;
   for (const auto& f : a.case_files) cases.push_back(load_case(f));
-  ParameterSet overrides;
-  for (const auto& s : a.parameters) overrides.insert(parse_parameter_override(s));
+  std::vector<const CaseFile*> case_ptrs;
+  for (const auto& c : cases) case_ptrs.push_back(&c);
+  const ParameterSet overrides = parameter_overrides(a.parameters, case_ptrs);
   for (const auto& g : a.gate) {
     for (const auto& c : cases) (void)c.configuration(g);  // unknown gate -> InputError
   }

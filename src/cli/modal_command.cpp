@@ -1,6 +1,7 @@
 #include <fmt/format.h>
 
 #include <charconv>
+#include <set>
 #include <iostream>
 
 #include "fqcheck/cli/commands.hpp"
@@ -25,17 +26,35 @@ std::pair<std::string, double> parse_parameter_override(const std::string& text)
   return {name, v};
 }
 
-namespace {
-ParameterSet overrides_from(const std::vector<std::string>& items) {
+ParameterSet parameter_overrides(const std::vector<std::string>& items,
+                                 const std::vector<const CaseFile*>& cases) {
+  std::set<std::string> known;
+  for (const auto* c : cases) {
+    for (const auto& cond : c->conditions) {
+      for (const auto& [k, v] : cond.parameters) known.insert(k);
+    }
+    for (const auto& cfg : c->configurations) {
+      for (const auto& [k, v] : cfg.default_parameters) known.insert(k);
+    }
+  }
   ParameterSet p;
-  for (const auto& s : items) p.insert(parse_parameter_override(s));
+  for (const auto& s : items) {
+    const auto [name, value] = parse_parameter_override(s);
+    if (!known.count(name)) {
+      std::string list;
+      for (const auto& k : known) list += (list.empty() ? "" : ", ") + k;
+      throw InputError({"", 0, 0, "--set"},
+                       fmt::format("'{}' is not a parameter of the case (parameters: {})", name,
+                                   list.empty() ? "none" : list));
+    }
+    p[name] = value;
+  }
   return p;
 }
-}  // namespace
 
 int run_modal(const ModalArgs& a) {
   const auto c = load_case(a.case_file);
-  const auto overrides = overrides_from(a.parameters);
+  const auto overrides = parameter_overrides(a.parameters, {&c});
   std::vector<std::string> conds = a.conditions, cfgs = a.configurations;
   if (conds.empty()) {
     for (const auto& x : c.conditions) conds.push_back(x.condition.id);

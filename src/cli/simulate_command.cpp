@@ -13,8 +13,7 @@ namespace fqcheck::cli {
 
 int run_simulate(const SimulateArgs& a) {
   const auto c = load_case(a.case_file);
-  ParameterSet overrides;
-  for (const auto& s : a.parameters) overrides.insert(parse_parameter_override(s));
+  const ParameterSet overrides = parameter_overrides(a.parameters, {&c});
   const auto sys = build_system(c, a.condition, a.configuration, overrides);
   // A test-plan id (the default plan or the case's own) or the short KIND:MAGNITUDE form.
   std::optional<ManeuverSpec> m;

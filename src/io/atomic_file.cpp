@@ -31,8 +31,10 @@ void write_file_atomically(const std::filesystem::path& path, std::string_view c
   }
   fs::rename(tmp, path, ec);
   if (ec) {
-    fs::remove(tmp, ec);
-    throw std::runtime_error(fmt::format("cannot replace '{}': {}", path.string(), ec.message()));
+    const std::string why = ec.message();
+    std::error_code ignored;
+    fs::remove(tmp, ignored);
+    throw std::runtime_error(fmt::format("cannot replace '{}': {}", path.string(), why));
   }
 }
 

@@ -415,6 +415,13 @@ std::vector<std::complex<double>> read_roots(const Reader& rd, const toml::node&
       const auto& pair = *e.as_array();
       if (pair.size() != 2) rd.fail(e, k, "a complex root is written [real, imaginary]");
       const double re = rd.number(*pair.get(0), k), im = rd.number(*pair.get(1), k);
+      for (const auto& z : out) {
+        if (im != 0.0 && z.real() == re && std::abs(z.imag()) == std::abs(im)) {
+          rd.fail(e, k,
+                  "complex pair listed twice: write each pair once as [real, imaginary] (the "
+                  "conjugate is added)");
+        }
+      }
       if (im == 0.0) {
         out.emplace_back(re, 0.0);
       } else {
@@ -516,7 +523,8 @@ BlockSpec read_block(const Reader& rd, const toml::table& b, const std::string& 
     rd.check_keys(b, ctx, {"id", "type", "inputs", "input", "output_unit", "note", "source"});
   } else if (type == "saturation") {
     s.type = BlockType::saturation;
-    rd.check_keys(b, ctx, {"id", "type", "input", "limit_deg", "output_unit", "note", "source"});
+    // The limit is an angle in deg (the rudder limiter); the signal is in rad inside.
+    rd.check_keys(b, ctx, {"id", "type", "input", "limit_deg", "note", "source"});
     s.limit_deg = rd.expression(rd.require(b, "limit_deg", ctx), ctx + ".limit_deg");
     s.output_unit = "rad";
   } else {
@@ -667,8 +675,18 @@ CaseFile parse_table(const toml::table& root, const std::string& name) {
       c.published.push_back(
           read_published(rd, rd.table(*a.get(i), fmt::format("published[{}]", i)), i));
       const auto& p = c.published.back();
-      (void)c.condition(p.condition);
-      (void)c.configuration(p.configuration);
+      const auto& t = *a.get(i)->as_table();
+      const std::string ctx = fmt::format("published[{}]", i);
+      try {
+        (void)c.condition(p.condition);
+      } catch (const InputError& e) {
+        rd.fail(*t.get("condition"), ctx + ".condition", e.message());
+      }
+      try {
+        (void)c.configuration(p.configuration);
+      } catch (const InputError& e) {
+        rd.fail(*t.get("configuration"), ctx + ".configuration", e.message());
+      }
     }
   }
   // Resolve every configuration for every condition now, so that unknown parameters, bad

@@ -27,6 +27,14 @@ using Vec = Eigen::VectorXd;
 using Mat = Eigen::MatrixXd;
 constexpr double kEventTimeTolerance = 1e-10;
 
+// Tolerance of a saturation corner, in the signal's unit: the regime test (Plant::regime_at)
+// and the event test (EventSet::any) use the same one, so that a located corner always
+// changes the regime (a signal within tol outside its limit, not moving out, stays linear and
+// does not fire again).
+double corner_tolerance(const SaturationChannel& sat) {
+  return 1e-12 * std::max(1.0, std::abs(sat.upper - sat.lower));
+}
+
 // The linear dynamics x' = M x + c of one saturation regime with constant pilot input.
 struct Dynamics {
   Mat M;
@@ -87,7 +95,7 @@ class Plant {
       const auto& sat = s_.saturations[i];
       const double v = saturation_input(i, x, u);
       const double vdot = sat.input_state.dot(xdot);
-      const double tol = 1e-12 * std::max(1.0, std::abs(sat.upper - sat.lower));
+      const double tol = corner_tolerance(sat);
       if (v > sat.upper + tol || (v >= sat.upper - tol && vdot > 0.0)) regime[i] = 1;
       if (v < sat.lower - tol || (v <= sat.lower + tol && vdot < 0.0)) regime[i] = -1;
     }
@@ -113,9 +121,10 @@ struct EventSet {
     for (std::size_t i = 0; i < regime.size(); ++i) {
       const auto& sat = plant->system().saturations[i];
       const double v = plant->saturation_input(i, x, u);
-      if (regime[i] == 0  ? (v > sat.upper || v < sat.lower)
-          : regime[i] > 0 ? v < sat.upper
-                          : v > sat.lower) {
+      const double tol = corner_tolerance(sat);
+      if (regime[i] == 0  ? (v > sat.upper + tol || v < sat.lower - tol)
+          : regime[i] > 0 ? v < sat.upper - tol
+                          : v > sat.lower + tol) {
         return true;
       }
     }
@@ -352,7 +361,28 @@ SimulationResult simulate(const ClosedLoopSystem& system, const ManeuverSpec& m,
   const double T = m.duration_s;
   std::map<std::size_t, ClippedInterval> open_clips;
 
+  // Bank and release with a lead-in: the disturbed bank is held (states frozen) until the
+  // release at start_s, as in recorded data where the pilot holds the bank, then let go.
+  if (m.kind == ManeuverKind::bank_release && m.start_s > 0.0) {
+    const Vec u0 = Vec::Zero(2);
+    const auto d0 = plant.dynamics(plant.regime_at(x, u0), u0);
+    while (rec.next < rec.n_samples && rec.sample_time(rec.next) < std::min(m.start_s, T) - 1e-9) {
+      rec.time.push_back(rec.sample_time(rec.next));
+      rec.y.col(static_cast<Eigen::Index>(rec.time.size() - 1)).noalias() = d0.Cy * x + d0.cy;
+      ++rec.next;
+    }
+    t = std::min(m.start_s, T);
+  }
+
+  // Every pass either reaches a breakpoint, the end, or a located event that changes the
+  // regime or removes the input; the guard turns an impossible stall into an error.
+  std::size_t passes = 0;
+  const std::size_t max_passes = 1000 + 100 * static_cast<std::size_t>(T + 1.0) * 10;
   while (true) {
+    if (++passes > max_passes) {
+      throw std::runtime_error(fmt::format(
+          "simulation of '{}' made no progress at t = {:.9g} s (saturation corner)", m.id, t));
+    }
     while (seg + 1 < schedule.size() && schedule[seg + 1].start_s <= t + 1e-12) ++seg;
     Vec u(2);
     u << schedule[seg].pilot[0], schedule[seg].pilot[1];

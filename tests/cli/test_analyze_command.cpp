@@ -62,4 +62,9 @@ TEST_CASE("a simulated doublet and step round-trip through simulate and analyze"
       run_fqcheck("analyze '" + csv.string() + "' --criteria criteria/mil-f-8785a.toml");
   CHECK(missing_class.status == 2);
   CHECK_THAT(missing_class.out, Catch::Contains("--class and --category"));
+  const auto bad_level = run_fqcheck("analyze '" + csv.string() +
+                                     "' --criteria criteria/mil-f-8785c.toml --class III "
+                                     "--category C --level 9");
+  CHECK(bad_level.status == 2);
+  CHECK_THAT(bad_level.out, Catch::Contains("Level 9"));
 }

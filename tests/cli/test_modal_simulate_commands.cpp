@@ -54,4 +54,15 @@ TEST_CASE("usage and input errors exit 2; --help exits 0", "[cli]") {
   CHECK_THAT(unknown_condition.out, Catch::Contains("no flight condition 'cruise9'"));
   const auto bad_set = run_fqcheck("modal cases/mc135.toml --set K_A=abc");
   CHECK(bad_set.status == 2);
+  const auto unknown = run_fqcheck("modal cases/mc135.toml --set K_XX=999");
+  CHECK(unknown.status == 2);
+  CHECK_THAT(unknown.out, Catch::Contains("'K_XX' is not a parameter of the case"));
+  // A repeated --set: the last value wins.
+  const auto once = run_fqcheck("modal cases/mc135.toml --config yd --set K_F=0.3 --json");
+  const auto twice =
+      run_fqcheck("modal cases/mc135.toml --config yd --set K_F=0.1 --set K_F=0.3 --json");
+  REQUIRE(once.status == 0);
+  CHECK(once.out == twice.out);
+  const auto none = run_fqcheck("modal cases/mc135.toml --config yd --json");
+  CHECK(none.out != once.out);
 }

@@ -127,3 +127,25 @@ TEST_CASE("bank-and-release starts from the disturbed bank with controls free", 
   // Convergent spiral (root -0.00935): bank below 20 deg after 60 s.
   CHECK(std::abs(r.trace.values("phi").back()) < 20.0);
 }
+
+TEST_CASE("bank-and-release with a lead-in holds the bank until the release", "[sim]") {
+  const auto c = load_case(source_path("cases/mc135.toml"));
+  ManeuverSpec m = parse_maneuver_spec("bank-release:20");
+  m.start_s = 5.0;
+  m.duration_s = 20.0;
+  const auto r = simulate(build_system(c, "cruise1", "basic"), m);
+  const auto& t = r.trace.time();
+  const auto& phi = r.trace.values("phi");
+  const auto& beta = r.trace.values("beta");
+  for (std::size_t k = 0; k < t.size(); ++k) {
+    if (t[k] <= 5.0) {
+      CHECK(phi[k] == 20.0);
+      CHECK(beta[k] == 0.0);
+    }
+  }
+  // After the release the airframe responds exactly as a release at t = 0 does.
+  ManeuverSpec at0 = parse_maneuver_spec("bank-release:20");
+  at0.duration_s = 15.0;
+  const auto r0 = simulate(build_system(c, "cruise1", "basic"), at0);
+  CHECK(phi[1500] == Approx(r0.trace.values("phi")[1000]).margin(1e-9));
+}

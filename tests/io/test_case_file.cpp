@@ -151,6 +151,13 @@ TEST_CASE("bad case files: one clear message naming file, line and key", "[io][c
       {"NaN", edit(good, "Y_p = -1.3365", "Y_p = nan"), "expected a finite number"},
       {"unknown aircraft class", edit(good, "class = \"III\"", "class = \"V\""),
        "aircraft.class: unknown aircraft Class 'V'"},
+      {"complex pair listed twice", edit(good, "poles = [-20.0]", "poles = [[-20.0, 5.0], [-20.0, -5.0]]"),
+       "complex pair listed twice"},
+      {"published for an unknown condition",
+       good + "\n[[published]]\ncondition = \"cruse\"\nconfiguration = \"basic\"\nvalues = { dutch_roll_damping_ratio = 0.1 }\n",
+       "published[0].condition: no flight condition 'cruse'"},
+      {"output unit on a limiter", edit(good, "limit_deg = \"rudder_limit_deg\"", "limit_deg = \"rudder_limit_deg\"\n  output_unit = \"ft/s^2\""),
+       "output_unit: unknown key"},
   };
   for (const auto& b : cases) {
     INFO(b.what);

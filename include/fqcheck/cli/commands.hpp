@@ -52,3 +52,14 @@ int run_analyze(const AnalyzeArgs& a);
 std::pair<std::string, double> parse_parameter_override(const std::string& text);
 
 }  // namespace fqcheck::cli
+
+#include "fqcheck/io/case_file.hpp"
+
+namespace fqcheck::cli {
+// The --set items as a parameter set (the last value of a repeated name wins). A name that is
+// no parameter of any condition or configuration of the cases is an InputError listing the
+// known ones, so that a typo in a study cannot pass silently.
+ParameterSet parameter_overrides(const std::vector<std::string>& items,
+                                 const std::vector<const CaseFile*>& cases);
+
+}  // namespace fqcheck::cli

@@ -16,8 +16,8 @@ struct TransferFunction {
   std::vector<double> numerator;    // highest power first
   std::vector<double> denominator;  // highest power first, leading coefficient non-zero
 
-  // Complex roots appear once per conjugate pair in `zeros`/`poles` input is NOT assumed:
-  // every root is listed; non-real roots must come with their conjugates.
+  // Every root is listed here: a non-real root must come with its conjugate. (Case files
+  // write a pair once as [re, im]; the loader adds the conjugate.)
   static TransferFunction from_gain_zeros_poles(double gain,
                                                 const std::vector<std::complex<double>>& zeros,
                                                 const std::vector<std::complex<double>>& poles);

@@ -12,7 +12,7 @@
 // removed when |phi - phi0| reaches stop_bank_change_deg).
 //
 // Initial condition: all states zero (trimmed), except for bank_release, whose initial bank is
-// the disturbance (phi(0) = initial_bank_deg). For other maneuvers initial_bank_deg is the
+// the disturbance (phi(0) = initial_bank_deg), held until the release at start_s. For other maneuvers initial_bank_deg is the
 // trimmed reference bank: the linear perturbation equations start from trim and the reported
 // phi is initial_bank_deg + the perturbation (the thesis: "only changes from the initial
 // values matter"; trim at -45 deg made "negligible difference").
