@@ -87,17 +87,24 @@ class Plant {
   }
 
   // Regime at a state: outside the limits -> clipped; on a limit, clipped only if moving out.
+  // "Moving out" is judged with the dynamics of the regime itself (iterated to a fixed point:
+  // with limiters in series, whether the second is moving out depends on the first's regime).
   std::vector<int> regime_at(const Vec& x, const Vec& u) const {
     std::vector<int> regime(s_.saturations.size(), 0);
-    const auto lin = dynamics(regime, u);
-    const Vec xdot = lin.M * x + lin.c;
-    for (std::size_t i = 0; i < regime.size(); ++i) {
-      const auto& sat = s_.saturations[i];
-      const double v = saturation_input(i, x, u);
-      const double vdot = sat.input_state.dot(xdot);
-      const double tol = corner_tolerance(sat);
-      if (v > sat.upper + tol || (v >= sat.upper - tol && vdot > 0.0)) regime[i] = 1;
-      if (v < sat.lower - tol || (v <= sat.lower + tol && vdot < 0.0)) regime[i] = -1;
+    for (int iteration = 0; iteration < 4; ++iteration) {
+      const auto d = dynamics(regime, u);
+      const Vec xdot = d.M * x + d.c;
+      std::vector<int> next(regime.size(), 0);
+      for (std::size_t i = 0; i < regime.size(); ++i) {
+        const auto& sat = s_.saturations[i];
+        const double v = saturation_input(i, x, u);
+        const double vdot = sat.input_state.dot(xdot);
+        const double tol = corner_tolerance(sat);
+        if (v > sat.upper + tol || (v >= sat.upper - tol && vdot > 0.0)) next[i] = 1;
+        if (v < sat.lower - tol || (v <= sat.lower + tol && vdot < 0.0)) next[i] = -1;
+      }
+      if (next == regime) break;
+      regime = next;
     }
     return regime;
   }
@@ -377,7 +384,7 @@ SimulationResult simulate(const ClosedLoopSystem& system, const ManeuverSpec& m,
   // Every pass either reaches a breakpoint, the end, or a located event that changes the
   // regime or removes the input; the guard turns an impossible stall into an error.
   std::size_t passes = 0;
-  const std::size_t max_passes = 1000 + 100 * static_cast<std::size_t>(T + 1.0) * 10;
+  const std::size_t max_passes = 1000 * (1 + static_cast<std::size_t>(T));  // 1000 events/s
   while (true) {
     if (++passes > max_passes) {
       throw std::runtime_error(fmt::format(
