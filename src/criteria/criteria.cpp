@@ -9,13 +9,6 @@
 
 namespace fqcheck::criteria {
 namespace {
-constexpr std::array<std::pair<AircraftClass, std::string_view>, 5> kClassNames{{
-    {AircraftClass::I, "I"},
-    {AircraftClass::II_L, "II-L"},
-    {AircraftClass::II_C, "II-C"},
-    {AircraftClass::III, "III"},
-    {AircraftClass::IV, "IV"},
-}};
 constexpr std::array<std::pair<SpeedRange, std::string_view>, 4> kSpeedNames{{
     {SpeedRange::VL, "VL"},
     {SpeedRange::L, "L"},
@@ -47,13 +40,10 @@ bool matches_except_speed(const Selector& s, const Conditions& c) {
 }  // namespace
 
 bool parse_aircraft_class(std::string_view name, AircraftClass& out) {
-  for (const auto& [k, n] : kClassNames) {
-    if (n == name) {
-      out = k;
-      return true;
-    }
-  }
-  return false;
+  if (name == "II") return false;  // both II-L and II-C: the loader expands it
+  const auto c = fqcheck::parse_aircraft_class(name);
+  if (c) out = *c;
+  return c.has_value();
 }
 
 // Exact names only: a criteria file's "II" (both II-L and II-C) is expanded by the loader.

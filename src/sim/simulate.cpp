@@ -332,6 +332,14 @@ SimulationResult simulate(const ClosedLoopSystem& system, const ManeuverSpec& m,
     throw std::invalid_argument(
         fmt::format("maneuver '{}': duration must be positive, got {}", m.id, m.duration_s));
   }
+  // A record beyond 50 million samples (e.g. a mistyped --rate) is refused rather than
+  // exhausting memory.
+  constexpr double kMaxSamples = 5e7;
+  if (m.duration_s * options.sample_rate_hz > kMaxSamples) {
+    throw std::invalid_argument(fmt::format(
+        "maneuver '{}': {} s at {} Hz is more than {:.0g} samples", m.id, m.duration_s,
+        options.sample_rate_hz, kMaxSamples));
+  }
   const Plant plant(system);
   const auto n = system.A.rows();
   const auto phi_index = system.states.size() > 3 && system.states[3].name == "phi"

@@ -58,6 +58,9 @@ TEST_CASE("simulation options are validated", "[sim]") {
   CHECK_THROWS_AS(simulate(sys, m, o), std::invalid_argument);
   m.duration_s = -1.0;
   CHECK_THROWS_AS(simulate(sys, m), std::invalid_argument);
+  m.duration_s = 40.0;
+  o.sample_rate_hz = 1e9;  // 4e10 samples: refused, not allocated
+  CHECK_THROWS_AS(simulate(sys, m, o), std::invalid_argument);
 }
 
 TEST_CASE("a limiter input a hair outside its limit and not moving: no stall", "[sim]") {
