@@ -13,18 +13,6 @@ std::string_view grading_basis_name(GradingBasis b) {
   return b == GradingBasis::modes ? "modes" : "time_history";
 }
 namespace {
-constexpr std::array<std::pair<SpeedRange, std::string_view>, 4> kSpeedNames{{
-    {SpeedRange::VL, "VL"},
-    {SpeedRange::L, "L"},
-    {SpeedRange::M, "M"},
-    {SpeedRange::H, "H"},
-}};
-// MIL-F-8785C 1.4 (criteria.md B.1).
-constexpr std::array<std::string_view, 22> kFlightPhases{
-    "CO", "GA", "WD", "AR", "RC", "RR", "TF", "AS", "FF",  // Category A
-    "CL", "CR", "LO", "RT", "D",  "ED", "DE", "AD",        // Category B
-    "TO", "CT", "PA", "WO", "L"};                          // Category C
-
 template <class T>
 bool contains_or_empty(const std::vector<T>& set, const T& v) {
   return set.empty() || std::find(set.begin(), set.end(), v) != set.end();
@@ -57,25 +45,10 @@ bool parse_category(std::string_view name, Category& out) {
   return c.has_value();
 }
 
-std::string_view speed_range_name(SpeedRange s) {
-  for (const auto& [k, n] : kSpeedNames) {
-    if (k == s) return n;
-  }
-  return "?";
-}
-
 bool parse_speed_range(std::string_view name, SpeedRange& out) {
-  for (const auto& [k, n] : kSpeedNames) {
-    if (n == name) {
-      out = k;
-      return true;
-    }
-  }
-  return false;
-}
-
-bool is_flight_phase_code(std::string_view code) {
-  return std::find(kFlightPhases.begin(), kFlightPhases.end(), code) != kFlightPhases.end();
+  const auto s = fqcheck::parse_speed_range(name);
+  if (s) out = *s;
+  return s.has_value();
 }
 
 std::string_view sideslip_direction_name(SideslipDirection d) {

@@ -19,4 +19,17 @@ std::string_view category_name(FlightPhaseCategory c);  // "A", "B", "C"
 std::optional<AircraftClass> parse_aircraft_class(std::string_view s);
 std::optional<FlightPhaseCategory> parse_category(std::string_view s);
 
+// Speed ranges of the roll-performance tables (8785C 3.3.4.1, 3.3.4.2): Class IV VL/L/M/H,
+// Class III L/M/H. VL: V_min <= V < V_min + 20 kt; L: V_min <= V < 1.8 V_min; M: 1.8 V_min
+// <= V < 0.7 V_max; H: 0.7 V_max <= V <= V_max (8785C Table VIIIa footnotes).
+enum class SpeedRange { VL, L, M, H };
+inline constexpr SpeedRange kAllSpeedRanges[] = {SpeedRange::VL, SpeedRange::L, SpeedRange::M,
+                                                 SpeedRange::H};
+std::string_view speed_range_name(SpeedRange s);  // "VL", "L", "M", "H"
+std::optional<SpeedRange> parse_speed_range(std::string_view s);
+
+// 8785C 1.4 flight-phase codes (CO, GA, ..., PA, L) and the Category each belongs to.
+bool is_flight_phase_code(std::string_view code);
+std::optional<FlightPhaseCategory> flight_phase_category(std::string_view code);
+
 }  // namespace fqcheck

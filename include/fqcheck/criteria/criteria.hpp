@@ -50,16 +50,12 @@ inline constexpr Category kAllCategories[] = {Category::A, Category::B, Category
 using fqcheck::category_name;  // "A", "B", "C"
 bool parse_category(std::string_view name, Category& out);
 
-// Speed ranges of the roll-performance tables: Class IV VL/L/M/H (3.3.4.1), Class III
-// L/M/H (3.3.4.2).
-enum class SpeedRange { VL, L, M, H };
-inline constexpr SpeedRange kAllSpeedRanges[] = {SpeedRange::VL, SpeedRange::L, SpeedRange::M,
-                                                 SpeedRange::H};
-std::string_view speed_range_name(SpeedRange s);
+// Speed ranges and flight-phase codes: core/classification.hpp.
+using fqcheck::is_flight_phase_code;
+using fqcheck::kAllSpeedRanges;
+using fqcheck::speed_range_name;
+using fqcheck::SpeedRange;
 bool parse_speed_range(std::string_view name, SpeedRange& out);
-
-// 8785C 1.4 flight-phase codes (CO, GA, ..., PA, L): the names a row may select.
-bool is_flight_phase_code(std::string_view code);
 
 // 3.3.2.4: adverse = a right roll command causes right sideslip; proverse = left sideslip.
 enum class SideslipDirection { adverse, proverse };

@@ -52,6 +52,7 @@
 #include <vector>
 
 #include "fqcheck/core/maneuver.hpp"
+#include "fqcheck/core/waiver.hpp"
 #include "fqcheck/criteria/criteria.hpp"
 #include "fqcheck/measure/measurement.hpp"
 
@@ -150,6 +151,10 @@ struct Verdict {
   // Set after grading by the caller when a reading this verdict used disagrees with its
   // model cross-check beyond the stated tolerance (evaluation/model_cross_check.hpp).
   bool model_disagreement = false;
+  // Set after grading by the caller when the case waives this requirement for the
+  // configuration and condition (core/waiver.hpp): the status is kept, the verdict is
+  // counted apart and left out of the gate.
+  std::optional<Waiver> waiver;
 };
 
 // model_source answers the modal metrics of requirements with basis = modes (one verdict

@@ -63,6 +63,10 @@ struct CheckResult {
   std::string criteria_spec, criteria_title;
   std::string fqcheck_version;
   int level = 1;
+  // --set NAME=VALUE overrides the run used (every output names them: a study is traceable).
+  ParameterSet parameter_overrides;
+  // --condition / --config scope of the run (empty = every one).
+  std::vector<std::string> condition_scope, configuration_scope;
   std::vector<CaseResult> cases;
 
   // True when every verdict of every gated configuration is pass or not_applicable.

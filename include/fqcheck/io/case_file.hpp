@@ -22,6 +22,7 @@
 #include "fqcheck/control/closed_loop.hpp"
 #include "fqcheck/core/error.hpp"
 #include "fqcheck/core/maneuver.hpp"
+#include "fqcheck/core/waiver.hpp"
 #include "fqcheck/model/aircraft.hpp"
 #include "fqcheck/model/airframe.hpp"
 
@@ -83,6 +84,7 @@ struct CaseFile {
   std::vector<ConfigurationSpec> configurations;
   std::optional<std::vector<ManeuverSpec>> test_plan;  // overrides the criteria's plan
   std::vector<PublishedValues> published;
+  std::vector<Waiver> waivers;  // [[waiver]] (core/waiver.hpp)
 
   const ConditionSpec& condition(std::string_view id) const;          // throws InputError
   const ConfigurationSpec& configuration(std::string_view id) const;  // throws InputError

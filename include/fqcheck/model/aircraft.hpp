@@ -26,6 +26,10 @@ struct FlightCondition {
   std::string id;    // e.g. "cruise1"
   std::string name;  // e.g. "Cruise 1"
   FlightPhaseCategory category = FlightPhaseCategory::B;
+  // The envelope the rules need (8785C 1.4, 3.1.8): the flight phase code ("CR", "PA", ...;
+  // empty = not given) and the speed range of the roll-performance tables (Class III / IV).
+  std::string flight_phase;
+  std::optional<SpeedRange> speed_range;
   double true_airspeed_ft_s = 0.0;     // U0
   double altitude_ft = 0.0;            // informative: only the density enters the equations
   double flight_path_angle_deg = 0.0;  // gamma0; theta0 = gamma0 in stability axes
