@@ -44,7 +44,7 @@ fqcheck_area(control  DEPS fqcheck::model Eigen3::Eigen)
 fqcheck_area(modal    DEPS fqcheck::model Eigen3::Eigen)
 fqcheck_area(sim      DEPS fqcheck::model fqcheck::control Boost::headers Eigen3::Eigen)
 fqcheck_area(measure  DEPS fqcheck::core Eigen3::Eigen)
-fqcheck_area(criteria DEPS fqcheck::measure tomlplusplus::tomlplusplus)
+fqcheck_area(criteria DEPS fqcheck::measure fqcheck::io tomlplusplus::tomlplusplus)
 fqcheck_area(io       DEPS fqcheck::sim fqcheck::measure tomlplusplus::tomlplusplus)
 fqcheck_area(flighttest DEPS fqcheck::measure fqcheck::io)
 fqcheck_area(evaluation DEPS fqcheck::io fqcheck::flighttest fqcheck::modal fqcheck::measure

@@ -94,7 +94,7 @@ int main() {
        [&] {
          SmallInputBankChangeOptions o;
          o.dutch_roll_period_s = 7.0;
-         return measure_small_input_bank_change(tr, o).within_1_7_dutch_roll_periods.ok();
+         return measure_small_input_bank_change(tr, o).ok();
        }},
       {"time_to_steady_state", [&] { return measure_time_to_steady_state(tr, {}).ok(); }},
       {"max_control_deflection",

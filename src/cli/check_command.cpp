@@ -1,5 +1,6 @@
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <filesystem>
 #include <iostream>
 
@@ -20,13 +21,25 @@ namespace fqcheck::cli {
 namespace {
 
 void print_summary(const evaluation::CheckResult& r) {
+  std::string overrides;
+  for (const auto& [k, v] : r.parameter_overrides) {
+    overrides += fmt::format("{}{}={:g}", overrides.empty() ? "" : ", ", k, v);
+  }
   for (const auto& c : r.cases) {
+    std::cout << fmt::format("{} ({}): {} Level {}{}\n", c.case_file.aircraft_name,
+                             c.case_file.path, r.criteria_spec, r.level,
+                             overrides.empty() ? "" : "; overrides " + overrides);
     for (const auto& cond : c.conditions) {
       for (const auto& cfg : cond.configurations) {
         int n[4] = {0, 0, 0, 0};
+        int waived = 0;
         std::string failed;
         for (const auto& v : cfg.verdicts) {
           if (!v.aggregate) continue;
+          if (v.waiver) {
+            ++waived;
+            continue;
+          }
           ++n[static_cast<int>(v.status)];
           if (v.status == criteria::VerdictStatus::fail ||
               v.status == criteria::VerdictStatus::indeterminate) {
@@ -35,9 +48,10 @@ void print_summary(const evaluation::CheckResult& r) {
           }
         }
         std::cout << fmt::format(
-            "{:<14} {:<16} {:<5} pass {:>2}  fail {:>2}  indeterminate {:>2}  "
-            "n/a {:>2}{}\n",
+            "  {:<14} {:<16} {:<5} pass {:>2}  fail {:>2}  indeterminate {:>2}  "
+            "n/a {:>2}{}{}\n",
             cond.condition.id, cfg.id, cfg.gated ? "gated" : "-", n[0], n[1], n[2], n[3],
+            waived > 0 ? fmt::format("  waived {:>2}", waived) : std::string(),
             failed.empty() ? "" : "  :" + failed);
       }
     }
@@ -60,6 +74,33 @@ int run_check(const CheckArgs& a) {
   for (const auto& g : a.gate) {
     for (const auto& c : cases) (void)c.configuration(g);  // unknown gate -> InputError
   }
+  // Scope: every id must name a condition / configuration of at least one case.
+  auto check_scope = [&](const std::vector<std::string>& ids, std::string_view option,
+                         bool condition) {
+    for (const auto& id : ids) {
+      const bool found = std::any_of(cases.begin(), cases.end(), [&](const CaseFile& c) {
+        return condition ? std::any_of(c.conditions.begin(), c.conditions.end(),
+                                       [&](const auto& x) { return x.condition.id == id; })
+                         : std::any_of(c.configurations.begin(), c.configurations.end(),
+                                       [&](const auto& x) { return x.id == id; });
+      });
+      if (!found) {
+        std::string known;
+        for (const auto& c : cases) {
+          if (condition) {
+            for (const auto& x : c.conditions) known += (known.empty() ? "" : ", ") + x.condition.id;
+          } else {
+            for (const auto& x : c.configurations) known += (known.empty() ? "" : ", ") + x.id;
+          }
+        }
+        throw InputError({"", 0, 0, std::string(option)},
+                         fmt::format("no {} '{}' in the case file(s) (known: {})",
+                                     condition ? "flight condition" : "configuration", id, known));
+      }
+    }
+  };
+  check_scope(a.conditions, "--condition", true);
+  check_scope(a.configurations, "--config", false);
 
   evaluation::CheckOptions opt;
   opt.level = a.level.value_or(1);
@@ -69,6 +110,8 @@ int run_check(const CheckArgs& a) {
                      fmt::format("Level {} is not defined by these criteria", opt.level));
   }
   opt.gate = a.gate;
+  opt.conditions = a.conditions;
+  opt.configurations = a.configurations;
   opt.parameter_overrides = overrides;
 
   // Where everything goes, checked before the (long) check runs: colliding report folders,
@@ -88,6 +131,9 @@ int run_check(const CheckArgs& a) {
   result.criteria_title = criteria.title;
   result.fqcheck_version = FQCHECK_VERSION;
   result.level = opt.level;
+  result.parameter_overrides = overrides;
+  result.condition_scope = a.conditions;
+  result.configuration_scope = a.configurations;
   for (const auto& c : cases) result.cases.push_back(evaluation::check_case(c, criteria, opt));
 
   // Render everything, then write: each case's report folder as one set, then the files

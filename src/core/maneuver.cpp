@@ -159,7 +159,7 @@ ManeuverSpec parse_maneuver_spec(std::string_view text) {
   const double magnitude = parse_number(parts[1], "magnitude", text);
   // Deflections and bank angles in degrees: beyond +-180 deg no control or bank angle exists
   // (1e308 ran and overflowed the bank angle to inf at sample 287)
-  if (!(std::abs(magnitude) <= 180.0)) {
+  if (!(std::abs(magnitude) <= kMaxManeuverMagnitude_deg)) {
     throw InputError(
         {"", 0, 0, "maneuver"},
         fmt::format("'{}': magnitude {} deg is outside [-180, 180] deg", text, magnitude));
@@ -186,7 +186,7 @@ ManeuverSpec parse_maneuver_spec(std::string_view text) {
   }
   if (parts.size() >= 3) {
     m.hold_s = parse_number(parts[2], "hold time", text);
-    if (m.hold_s <= 0.0 || m.hold_s > 1e4) {
+    if (m.hold_s <= 0.0 || m.hold_s > kMaxManeuverTime_s) {
       throw InputError({"", 0, 0, "maneuver"},
                        fmt::format("'{}': hold time must be > 0 and at most 1e4 s", text));
     }

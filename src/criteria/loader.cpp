@@ -8,16 +8,16 @@
 #include <set>
 #include <sstream>
 
-#include "fqcheck/criteria/test_plan.hpp"
+#include "fqcheck/io/test_plan.hpp"
 #include "fqcheck/measure/metrics.hpp"
-#include "toml_reader.hpp"
+#include "fqcheck/io/internal/toml_reader.hpp"
 
 namespace fqcheck::criteria {
 namespace {
-using detail::expect_number;
-using detail::expect_table;
-using detail::location_of;
-using detail::TableReader;
+using io::reading::expect_number;
+using io::reading::expect_table;
+using io::reading::location_of;
+using io::reading::TableReader;
 
 constexpr std::string_view kRollPerformanceMetric = "roll_performance_ratio";
 
@@ -38,7 +38,7 @@ struct LoadState {
 int read_level(const toml::node& n, const LoadState& st, const std::string& key) {
   if (!n.is_integer()) {
     fail_at(n, st.file, key,
-            fmt::format("expected an integer Level, got {}", detail::node_type_name(n)));
+            fmt::format("expected an integer Level, got {}", io::reading::node_type_name(n)));
   }
   const auto l = n.as_integer()->get();
   if (std::find(st.levels.begin(), st.levels.end(), l) == st.levels.end()) {
@@ -494,7 +494,7 @@ Requirement read_requirement(const toml::node& node, const std::string& path, co
   }
   if (!kind_node->is_string()) {
     fail_at(*kind_node, st.file, path + ".kind",
-            fmt::format("expected a string, got {}", detail::node_type_name(*kind_node)));
+            fmt::format("expected a string, got {}", io::reading::node_type_name(*kind_node)));
   }
   const std::string kind(kind_node->as_string()->get());
   Requirement q;
@@ -576,7 +576,7 @@ Criteria read_criteria(const toml::table& root, const std::string& file) {
       const auto key = fmt::format("levels[{}]", i++);
       if (!e.is_integer()) {
         fail_at(e, file, key,
-                fmt::format("expected an integer Level, got {}", detail::node_type_name(e)));
+                fmt::format("expected an integer Level, got {}", io::reading::node_type_name(e)));
       }
       const auto l = e.as_integer()->get();
       if (l < 1 || l > 3 || (!c.levels.empty() && l <= c.levels.back())) {
@@ -637,7 +637,7 @@ Criteria read_criteria(const toml::table& root, const std::string& file) {
   }
   if (c.requirements.empty()) r.fail(reqs, "requirement", "at least one requirement is needed");
   if (const auto* plan = r.optional_array("test_plan")) {
-    c.test_plan = parse_test_plan(*plan, file, "test_plan");
+    c.test_plan = io::parse_test_plan(*plan, file, "test_plan");
   }
   return c;
 }

@@ -21,7 +21,7 @@ bool CheckResult::gated_pass() const {
       for (const auto& cfg : cond.configurations) {
         if (!cfg.gated) continue;
         for (const auto& v : cfg.verdicts) {
-          if (!v.aggregate) continue;
+          if (!v.aggregate || v.waiver) continue;
           if (v.status == criteria::VerdictStatus::fail ||
               v.status == criteria::VerdictStatus::indeterminate) {
             return false;
@@ -39,16 +39,20 @@ std::size_t CheckResult::gated_model_disagreements() const {
     for (const auto& cond : c.conditions)
       for (const auto& cfg : cond.configurations)
         if (cfg.gated)
-          for (const auto& v : cfg.verdicts) n += v.aggregate && v.model_disagreement ? 1 : 0;
+          for (const auto& v : cfg.verdicts)
+            n += v.aggregate && !v.waiver && v.model_disagreement ? 1 : 0;
   return n;
 }
 
 std::optional<criteria::RollPerformanceRequirement> roll_performance_for(
-    const criteria::Criteria& cr, AircraftClass c, FlightPhaseCategory cat, int level) {
+    const criteria::Criteria& cr, AircraftClass c, FlightPhaseCategory cat, int level,
+    std::optional<std::string> flight_phase, std::optional<SpeedRange> speed_range) {
   criteria::Conditions at;
   at.level = level;
   at.aircraft_class = c;
   at.category = cat;
+  at.flight_phase = std::move(flight_phase);
+  at.speed_range = speed_range;
   if (const auto* row = criteria::select_roll_performance(cr.roll_performance, at)) {
     return criteria::RollPerformanceRequirement{row->bank_deg, row->time_s};
   }
@@ -216,19 +220,126 @@ void measure_and_grade(ConfigurationResult& cfg, const MeasurementContext& first
     maneuvers[i].measurements = sources[i]->taken();
 }
 
+ManeuverSpec size_for_airplane(const ManeuverSpec& spec, const modal::ModalAnalysis& modes,
+                               const CaseFile& c, std::string_view condition_id,
+                               std::string_view configuration_id) {
+  if (!spec.sized_to_airplane()) return spec;
+  ManeuverSpec out = spec;
+  std::vector<std::string> chosen;
+  auto refuse = [&](std::string_view key, const std::string& why) {
+    throw InputError({c.path, 0, 0, fmt::format("test_plan.{}.{}", spec.id, key)},
+                     fmt::format("condition '{}', configuration '{}': {}", condition_id,
+                                 configuration_id, why));
+  };
+  if (!std::isnan(spec.magnitude_fraction_of_travel)) {
+    const bool aileron = control_axis(spec.kind) == ControlAxis::aileron;
+    const auto travel = aileron ? c.aileron_travel_deg : c.rudder_travel_deg;
+    if (!travel) {
+      refuse("magnitude_fraction_of_travel",
+             fmt::format("the case gives no [aircraft] {}_travel_deg",
+                         aileron ? "aileron" : "rudder"));
+    }
+    out.magnitude_deg = spec.magnitude_fraction_of_travel * *travel;
+    chosen.push_back(fmt::format("magnitude {:.4g} deg = {:g} x the {} travel of {:g} deg",
+                                 out.magnitude_deg, spec.magnitude_fraction_of_travel,
+                                 aileron ? "aileron" : "rudder", *travel));
+  }
+  if (!std::isnan(spec.hold_roll_time_constants)) {
+    const auto* roll = modal::find_mode(modes, modal::ModeKind::roll);
+    if (!roll || roll->oscillatory || !(roll->real_part_per_s < 0.0)) {
+      refuse("hold_roll_time_constants",
+             "the linear model has no stable real roll-mode root to size the pulse by");
+    }
+    const double tau_r = -1.0 / roll->real_part_per_s;
+    out.hold_s = std::min(spec.hold_roll_time_constants * tau_r, kMaxManeuverTime_s);
+    chosen.push_back(fmt::format("hold {:.4g} s = {:g} tau_R (tau_R = {:.4g} s, roll root)",
+                                 out.hold_s, spec.hold_roll_time_constants, tau_r));
+  }
+  if (!std::isnan(spec.duration_dutch_roll_periods)) {
+    const auto* dr = modal::find_mode(modes, modal::ModeKind::dutch_roll);
+    double input_end = out.start_s;
+    switch (out.kind) {
+      case ManeuverKind::rudder_doublet:
+      case ManeuverKind::aileron_doublet:
+        input_end += out.hold_s + out.second_hold_s;
+        break;
+      case ManeuverKind::rudder_pulse:
+      case ManeuverKind::aileron_pulse:
+        input_end += out.hold_s;
+        break;
+      default:
+        break;  // a held or stop-rule step, a release: from the start
+    }
+    if (dr && dr->period_s && *dr->period_s > 0.0) {
+      const double wanted = input_end + spec.duration_dutch_roll_periods * *dr->period_s;
+      out.duration_s = std::min(std::max(spec.duration_s, wanted), kMaxManeuverTime_s);
+      chosen.push_back(fmt::format(
+          "record {:.4g} s = max({:g} s, end of input {:.4g} s + {:g} T_d, T_d = {:.4g} s of the "
+          "Dutch-roll pair){}",
+          out.duration_s, spec.duration_s, input_end, spec.duration_dutch_roll_periods,
+          *dr->period_s, wanted > kMaxManeuverTime_s ? " (capped)" : ""));
+    } else if (spec.duration_s > spec.start_s) {
+      chosen.push_back(fmt::format(
+          "record {:g} s: the linear model has no oscillatory Dutch-roll pair to size it by",
+          spec.duration_s));
+    } else {
+      refuse("duration_dutch_roll_periods",
+             "the linear model has no oscillatory Dutch-roll pair to size the record by, and "
+             "the entry gives no duration_s");
+    }
+  }
+  std::string joined;
+  for (const auto& x : chosen) joined += (joined.empty() ? "" : "; ") + x;
+  out.note += (out.note.empty() ? "sized to the airplane: " : "; sized to the airplane: ") + joined;
+  return out;
+}
+
+const Waiver* find_waiver(const CaseFile& c, const criteria::Verdict& v,
+                          std::string_view condition_id, std::string_view configuration_id) {
+  for (const auto& w : c.waivers) {
+    if (w.applies_to(v.requirement_id, v.paragraph, condition_id, configuration_id)) return &w;
+  }
+  return nullptr;
+}
+
+void check_waivers(const CaseFile& c, const criteria::Criteria& cr) {
+  for (const auto& w : c.waivers) {
+    const bool known = std::any_of(cr.requirements.begin(), cr.requirements.end(), [&](const auto& q) {
+      return q.id == w.requirement || q.paragraph == w.requirement;
+    });
+    if (!known) {
+      std::string names;
+      for (const auto& q : cr.requirements) names += (names.empty() ? "" : ", ") + q.paragraph;
+      auto where = w.where;
+      where.key += ".requirement";
+      throw InputError(where, fmt::format("'{}' is not a requirement of {} (paragraphs: {})",
+                                          w.requirement, cr.spec, names));
+    }
+  }
+}
+
 CaseResult check_case(const CaseFile& c, const criteria::Criteria& cr, const CheckOptions& opt) {
   CaseResult out;
   out.case_file = c;
   const auto& plan = c.test_plan ? *c.test_plan : cr.test_plan;
+  check_waivers(c, cr);
+  auto in_scope = [](const std::vector<std::string>& scope, const std::string& id) {
+    return scope.empty() || std::find(scope.begin(), scope.end(), id) != scope.end();
+  };
   for (const auto& cond : c.conditions) {
+    if (!in_scope(opt.conditions, cond.condition.id)) continue;
     ConditionResult cres;
     cres.condition = cond.condition;
     criteria::GradingContext gctx;
     gctx.aircraft_class = c.aircraft_class;
     gctx.category = cond.condition.category;
+    if (!cond.condition.flight_phase.empty()) gctx.flight_phase = cond.condition.flight_phase;
+    gctx.speed_range = cond.condition.speed_range;
     gctx.level = opt.level;
-    const auto rp = roll_performance_for(cr, c.aircraft_class, cond.condition.category, opt.level);
+    const auto rp = roll_performance_for(cr, c.aircraft_class, cond.condition.category, opt.level,
+                                         gctx.flight_phase, gctx.speed_range);
     for (const auto& cfg : c.configurations) {
+      if (!in_scope(opt.configurations, cfg.id)) continue;
       ConfigurationResult r;
       r.id = cfg.id;
       r.name = cfg.name;
@@ -241,9 +352,10 @@ CaseResult check_case(const CaseFile& c, const criteria::Criteria& cr, const Che
       //    first: they supply T_d, zeta_d, tau_R to the others).
       for (const auto& m : plan) {
         ManeuverResult mr;
-        mr.spec = record_for_modes(m, r.modes);
+        mr.spec = record_for_modes(size_for_airplane(m, r.modes, c, cond.condition.id, cfg.id),
+                                   r.modes);
         mr.simulation = simulate(system, mr.spec, opt.simulation);
-        mr.timing = maneuver_timing(m, mr.simulation.input_removed_s);
+        mr.timing = maneuver_timing(mr.spec, mr.simulation.input_removed_s);
         r.maneuvers.push_back(std::move(mr));
       }
       FixedMetricSource condition_source;
@@ -268,6 +380,14 @@ CaseResult check_case(const CaseFile& c, const criteria::Criteria& cr, const Che
                                                mr.simulation.clipped, mr.measurements, r.modes);
       }
       mark_model_disagreements(r);
+      for (auto& v : r.verdicts) {
+        if (const auto* w = find_waiver(c, v, cond.condition.id, cfg.id)) {
+          v.waiver = *w;
+          v.notes.push_back(fmt::format("waived: {} ({}); the verdict stays {} and is left out "
+                                        "of the gate",
+                                        w->reason, w->reference, criteria::verdict_status_name(v.status)));
+        }
+      }
       cres.configurations.push_back(std::move(r));
     }
     out.conditions.push_back(std::move(cres));

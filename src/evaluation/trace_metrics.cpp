@@ -243,11 +243,14 @@ Measurement TraceMetricSource::compute(const MetricQuery& q) {
     o.input_start_s = t0;
     o.dutch_roll_period_s = value_of(context_.dutch_roll_period_s);
     o.direction = dir;
-    const auto r = mm::measure_small_input_bank_change(trace_, o);
-    const bool spec_window =
-        q.bank_change_window && q.bank_change_window->minimum_s > 0.0;  // 3.3.2.4.1
-    auto m = spec_window ? r.within_dutch_roll_period_or_2s : r.within_1_7_dutch_roll_periods;
-    note_context(m, "T_d", context_.dutch_roll_period_s);
+    // The window is the criteria's (applicability window_dutch_roll_periods /
+    // window_minimum_s); without one, 8785C 3.3.2.2.1's 1.7 T_d.
+    if (q.bank_change_window) {
+      o.window_dutch_roll_periods = q.bank_change_window->dutch_roll_periods;
+      o.window_minimum_s = q.bank_change_window->minimum_s;
+    }
+    auto m = mm::measure_small_input_bank_change(trace_, o);
+    if (o.window_dutch_roll_periods > 0.0) note_context(m, "T_d", context_.dutch_roll_period_s);
     return m;
   }
   return Measurement::indeterminate(

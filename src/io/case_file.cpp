@@ -12,6 +12,7 @@
 
 #include "fqcheck/core/units.hpp"
 #include "fqcheck/io/atomic_file.hpp"
+#include "fqcheck/io/test_plan.hpp"
 #include "fqcheck/measure/metrics.hpp"
 
 namespace fqcheck {
@@ -336,7 +337,7 @@ ConditionSpec read_condition(const Reader& rd, const toml::table& t, std::size_t
   rd.check_keys(t, ctx,
                 {"id", "name", "category", "true_airspeed_ft_s", "altitude_ft",
                  "flight_path_angle_deg", "trim_alpha_deg", "gravity_ft_s2", "mach", "mass",
-                 "derivatives", "parameters", "source", "note"});
+                 "derivatives", "parameters", "source", "note", "flight_phase", "speed_range"});
   ConditionSpec c;
   c.where = rd.at(t, ctx);
   auto& fc = c.condition;
@@ -349,6 +350,35 @@ ConditionSpec read_condition(const Reader& rd, const toml::table& t, std::size_t
   } else {
     rd.fail(*t.get("category"), cctx + ".category",
             fmt::format("unknown Flight Phase Category '{}' (expected A, B or C)", cat));
+  }
+  // The envelope (8785C 1.4, 3.1.8): the flight phase selects rows (Table VI's CO/GA, the
+  // roll-performance tables' PA/TO), the speed range the Class III / IV roll-performance row.
+  if (const auto* n = t.get("flight_phase")) {
+    fc.flight_phase = rd.string(*n, cctx + ".flight_phase");
+    const auto phase_category = flight_phase_category(fc.flight_phase);
+    if (!phase_category) {
+      rd.fail(*n, cctx + ".flight_phase",
+              fmt::format("unknown flight phase '{}' (8785C 1.4: CO, GA, WD, AR, RC, RR, TF, AS, "
+                          "FF in Category A; CL, CR, LO, RT, D, ED, DE, AD in B; TO, CT, PA, WO, "
+                          "L in C)",
+                          printable(fc.flight_phase)));
+    }
+    if (*phase_category != fc.category) {
+      rd.fail(*n, cctx + ".flight_phase",
+              fmt::format("flight phase {} belongs to Category {} (8785C 1.4), but the "
+                          "condition's category is {}",
+                          fc.flight_phase, category_name(*phase_category),
+                          category_name(fc.category)));
+    }
+  }
+  if (const auto* n = t.get("speed_range")) {
+    const std::string sr = rd.string(*n, cctx + ".speed_range");
+    if (auto v = parse_speed_range(sr)) {
+      fc.speed_range = *v;
+    } else {
+      rd.fail(*n, cctx + ".speed_range",
+              fmt::format("unknown speed range '{}' (8785C 3.3.4: VL, L, M or H)", printable(sr)));
+    }
   }
   fc.true_airspeed_ft_s = rd.require_positive(t, "true_airspeed_ft_s", cctx);
   rd.require_range(t, "true_airspeed_ft_s", cctx, fc.true_airspeed_ft_s, 1.0, 1.0e4,
@@ -707,7 +737,7 @@ CaseFile parse_table(const toml::table& root, const std::string& name) {
   Reader rd(name);
   rd.check_keys(root, "",
                 {"format", "aircraft", "condition", "configuration", "published", "test_plan",
-                 "note", "source"});
+                 "waiver", "note", "source"});
   CaseFile c;
   c.path = name;
   if (const auto* f = root.get("format")) {
@@ -718,7 +748,9 @@ CaseFile parse_table(const toml::table& root, const std::string& name) {
     }
   }
   const auto& ac = rd.table(rd.require(root, "aircraft", ""), "aircraft");
-  rd.check_keys(ac, "aircraft", {"name", "class", "description", "source"});
+  rd.check_keys(ac, "aircraft",
+                {"name", "class", "description", "source", "aileron_travel_deg",
+                 "rudder_travel_deg"});
   c.aircraft_name = rd.require_string(ac, "name", "aircraft");
   const std::string cls = rd.require_string(ac, "class", "aircraft");
   if (auto k = parse_aircraft_class(cls)) {
@@ -728,6 +760,14 @@ CaseFile parse_table(const toml::table& root, const std::string& name) {
             fmt::format("unknown aircraft Class '{}' (expected I, II-L, II-C, III or IV)", cls));
   }
   c.description = rd.optional_string(ac, "description", "aircraft");
+  for (const char* key : {"aileron_travel_deg", "rudder_travel_deg"}) {
+    if (!ac.get(key)) continue;
+    const double v = rd.require_positive(ac, key, "aircraft");
+    rd.require_range(ac, key, "aircraft", v, 0.0, kMaxManeuverMagnitude_deg,
+                     "deg; the control's travel from neutral to one stop");
+    (std::string_view(key) == "aileron_travel_deg" ? c.aileron_travel_deg : c.rudder_travel_deg) =
+        v;
+  }
 
   const auto& conds = rd.array(rd.require(root, "condition", ""), "condition");
   if (conds.empty()) rd.fail(conds, "condition", "at least one flight condition is needed");
@@ -780,6 +820,57 @@ CaseFile parse_table(const toml::table& root, const std::string& name) {
       } catch (const InputError& e) {
         rd.fail(*t.get("configuration"), ctx + ".configuration", e.message());
       }
+    }
+  }
+  if (const auto* pn = root.get("test_plan")) {
+    c.test_plan = io::parse_test_plan(rd.array(*pn, "test_plan"), name, "test_plan");
+    if (c.test_plan->empty()) rd.fail(*pn, "test_plan", "a test plan needs at least one maneuver");
+    for (std::size_t i = 0; i < c.test_plan->size(); ++i) {
+      const auto& m = (*c.test_plan)[i];
+      if (std::isnan(m.magnitude_fraction_of_travel)) continue;
+      const bool aileron = control_axis(m.kind) == ControlAxis::aileron;
+      if (!(aileron ? c.aileron_travel_deg : c.rudder_travel_deg)) {
+        const auto& t = *rd.array(*pn, "test_plan").get(i);
+        rd.fail(t, fmt::format("test_plan[{}].magnitude_fraction_of_travel", i),
+                fmt::format("maneuver '{}' is sized by the {} travel, but [aircraft] gives no {}",
+                            m.id, aileron ? "aileron" : "rudder",
+                            aileron ? "aileron_travel_deg" : "rudder_travel_deg"));
+      }
+    }
+  }
+  if (const auto* wn = root.get("waiver")) {
+    const auto& a = rd.array(*wn, "waiver");
+    for (std::size_t i = 0; i < a.size(); ++i) {
+      const std::string ctx = fmt::format("waiver[{}]", i);
+      const auto& t = rd.table(*a.get(i), ctx);
+      rd.check_keys(t, ctx,
+                    {"requirement", "configuration", "condition", "reason", "reference", "note"});
+      Waiver w;
+      w.where = rd.at(t, ctx);
+      w.requirement = rd.require_string(t, "requirement", ctx);
+      if (w.requirement.empty()) rd.fail(*t.get("requirement"), ctx + ".requirement", "is empty");
+      w.reason = rd.require_string(t, "reason", ctx);
+      w.reference = rd.require_string(t, "reference", ctx);
+      for (const char* key : {"reason", "reference"}) {
+        const std::string& v = std::string_view(key) == "reason" ? w.reason : w.reference;
+        if (v.find_first_not_of(" \t") == std::string::npos) {
+          rd.fail(*t.get(key), ctx + "." + key,
+                  "a waiver needs its reason and the reference of the document that grants it");
+        }
+      }
+      w.configuration = rd.optional_string(t, "configuration", ctx);
+      w.condition = rd.optional_string(t, "condition", ctx);
+      try {
+        if (!w.configuration.empty()) (void)c.configuration(w.configuration);
+      } catch (const InputError& e) {
+        rd.fail(*t.get("configuration"), ctx + ".configuration", e.message());
+      }
+      try {
+        if (!w.condition.empty()) (void)c.condition(w.condition);
+      } catch (const InputError& e) {
+        rd.fail(*t.get("condition"), ctx + ".condition", e.message());
+      }
+      c.waivers.push_back(std::move(w));
     }
   }
   // Resolve every configuration for every condition now, so that unknown parameters, bad

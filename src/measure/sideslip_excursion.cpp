@@ -104,45 +104,48 @@ Measurement dbeta_impl(const Trace& trace, const SideslipMaxChangeOptions& o) {
   return Measurement::measured(std::string(id), value, "deg", prov);
 }
 
-SmallInputBankChangeResult bank_impl(const Trace& trace, const SmallInputBankChangeOptions& o) {
+Measurement bank_impl(const Trace& trace, const SmallInputBankChangeOptions& o) {
   constexpr std::string_view id = metric::small_input_bank_change;
   Provenance prov = detail::base(
-      "largest bank change from the value at the step, in the command direction, within the "
-      "window",
+      "largest bank change from the value at the step, in the command direction, within "
+      "max(periods x T_d, minimum) of the step",
       "MIL-F-8785C 3.3.2.2.1 (1.7 T_d), 3.3.2.4.1 (max(T_d, 2 s)); thesis Ch. III", o.channel);
-  auto fail2 = [&](const std::string& why) {
-    return SmallInputBankChangeResult{
-        Measurement::indeterminate(std::string(id), "deg", why, prov),
-        Measurement::indeterminate(std::string(id), "deg", why, prov)};
-  };
+  detail::param(prov, "window_dutch_roll_periods", o.window_dutch_roll_periods);
+  detail::param(prov, "window_minimum_s", o.window_minimum_s);
+  if (!(o.window_dutch_roll_periods >= 0.0) || !(o.window_minimum_s >= 0.0) ||
+      !(o.window_dutch_roll_periods > 0.0 || o.window_minimum_s > 0.0) ||
+      !std::isfinite(o.window_dutch_roll_periods) || !std::isfinite(o.window_minimum_s)) {
+    return detail::fail(id, "deg", reason::missing_parameter,
+                        "the window needs periods >= 0 and minimum_s >= 0, not both 0", prov);
+  }
   auto prep = prepare_signal(trace, o.channel, {Dimension::angle}, 2);
-  if (!prep) return fail2(prep.reason);
-  if (!o.dutch_roll_period_s || !(*o.dutch_roll_period_s > 0) ||
-      !std::isfinite(*o.dutch_roll_period_s)) {
-    return fail2(make_reason(reason::missing_parameter, "dutch_roll_period_s is required"));
+  if (!prep) return Measurement::indeterminate(std::string(id), "deg", prep.reason, prov);
+  double len = o.window_minimum_s;
+  if (o.window_dutch_roll_periods > 0.0) {
+    if (!o.dutch_roll_period_s || !(*o.dutch_roll_period_s > 0) ||
+        !std::isfinite(*o.dutch_roll_period_s)) {
+      return detail::fail(id, "deg", reason::missing_parameter, "dutch_roll_period_s is required",
+                          prov);
+    }
+    detail::param(prov, "dutch_roll_period_s", *o.dutch_roll_period_s);
+    len = std::max(len, o.window_dutch_roll_periods * *o.dutch_roll_period_s);
   }
   const Signal& s = *prep.signal;
-  const double td = *o.dutch_roll_period_s;
-  auto one = [&](double len, const char* which) {
-    Provenance p = prov;
-    p.notes.push_back(which);
-    const double a = o.input_start_s, b = a + len;
-    p.window_start_s = a;
-    p.window_end_s = b;
-    detail::param(p, "dutch_roll_period_s", td);
-    detail::param(p, "window_length_s", len);
-    if (!(a >= s.start_s()) || !(b <= s.end_s() + 1e-9 * std::max(1.0, std::abs(b)))) {
-      return detail::fail(id, "deg", reason::window_outside_record,
-                          "the window is not inside the record", p);
-    }
-    const Signal u = detail::transformed(s, *value_at(s, a), direction_sign(o.direction));
-    const auto w = extremes(u, a, std::min(b, s.end_s()));
-    detail::point(p, "largest bank change", w.max_t,
-                  w.max_v / direction_sign(o.direction) + *value_at(s, a), s.channel);
-    return Measurement::measured(std::string(id), w.max_v, "deg", p);
-  };
-  return {one(1.7 * td, "window 1.7 T_d (3.3.2.2.1)"),
-          one(std::max(td, 2.0), "window max(T_d, 2 s) (3.3.2.4.1)")};
+  const double a = o.input_start_s, b = a + len;
+  prov.window_start_s = a;
+  prov.window_end_s = b;
+  detail::param(prov, "window_length_s", len);
+  prov.notes.push_back(fmt::format("window max({:g} T_d, {:g} s) = {:.4g} s",
+                                   o.window_dutch_roll_periods, o.window_minimum_s, len));
+  if (!(a >= s.start_s()) || !(b <= s.end_s() + 1e-9 * std::max(1.0, std::abs(b)))) {
+    return detail::fail(id, "deg", reason::window_outside_record,
+                        "the window is not inside the record", prov);
+  }
+  const Signal u = detail::transformed(s, *value_at(s, a), direction_sign(o.direction));
+  const auto w = extremes(u, a, std::min(b, s.end_s()));
+  detail::point(prov, "largest bank change", w.max_t,
+                w.max_v / direction_sign(o.direction) + *value_at(s, a), s.channel);
+  return Measurement::measured(std::string(id), w.max_v, "deg", prov);
 }
 
 }  // namespace
@@ -153,15 +156,10 @@ Measurement measure_sideslip_max_change(const Trace& trace,
                          [&] { return dbeta_impl(trace, options); });
 }
 
-SmallInputBankChangeResult measure_small_input_bank_change(
-    const Trace& trace, const SmallInputBankChangeOptions& options) {
-  try {
-    return bank_impl(trace, options);
-  } catch (const std::exception& e) {
-    auto why = make_reason(reason::internal_error, e.what());
-    return {Measurement::indeterminate(std::string(metric::small_input_bank_change), "deg", why),
-            Measurement::indeterminate(std::string(metric::small_input_bank_change), "deg", why)};
-  }
+Measurement measure_small_input_bank_change(const Trace& trace,
+                                            const SmallInputBankChangeOptions& options) {
+  return detail::guarded(metric::small_input_bank_change, "deg",
+                         [&] { return bank_impl(trace, options); });
 }
 
 }  // namespace fqcheck::measure

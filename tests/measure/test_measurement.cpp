@@ -81,7 +81,7 @@ std::vector<Measurement> run_all(const Trace& tr, const Times& tm) {
   sib.input_start_s = tm.start;
   if (tm.give_td) sib.dutch_roll_period_s = tm.td;
   auto si = measure_small_input_bank_change(tr, sib);
-  add(si.within_1_7_dutch_roll_periods), add(si.within_dutch_roll_period_or_2s);
+  add(si);
   TimeToSteadyStateOptions ts;
   ts.time_origin_s = tm.start;
   add(measure_time_to_steady_state(tr, ts));

@@ -68,18 +68,33 @@ TEST_CASE("Delta beta_max window and amount rules", "[sideslip]") {
   CHECK(reason_code(measure_sideslip_max_change(tr, o).reason) == reason::window_outside_record);
 }
 
-TEST_CASE("small-input bank change within 1.7 T_d and max(T_d, 2 s)", "[sideslip]") {
+TEST_CASE("small-input bank change within the window max(periods T_d, minimum)", "[sideslip]") {
+  // phi = 5 t deg: the largest change within a window of length L from t = 0 is 5 L.
   auto tr = test::make_trace(0, 20, 10, {{"phi", "deg", [](double t) { return 5 * t; }}});
+  struct Row {
+    double td, periods, minimum, expected;
+  };
+  for (const auto& r : std::vector<Row>{{4.0, 1.7, 0.0, 5 * 6.8},
+                                        {4.0, 1.0, 2.0, 20.0},
+                                        {1.0, 1.0, 2.0, 10.0},
+                                        {4.0, 0.2, 0.0, 4.0},
+                                        {4.0, 0.0, 3.0, 15.0},
+                                        {2.0, 3.0, 1.0, 30.0}}) {
+    SmallInputBankChangeOptions o;
+    o.dutch_roll_period_s = r.td;
+    o.window_dutch_roll_periods = r.periods;
+    o.window_minimum_s = r.minimum;
+    CAPTURE(r.td, r.periods, r.minimum);
+    const auto m = measure_small_input_bank_change(tr, o);
+    REQUIRE(m.ok());
+    CHECK(m.value == Approx(r.expected));
+    CHECK(m.provenance.window_end_s == Approx(r.expected / 5));
+  }
   SmallInputBankChangeOptions o;
-  o.dutch_roll_period_s = 4.0;
-  auto r = measure_small_input_bank_change(tr, o);
-  REQUIRE(r.within_1_7_dutch_roll_periods.ok());
-  CHECK(r.within_1_7_dutch_roll_periods.value == Approx(5 * 6.8));
-  CHECK(r.within_dutch_roll_period_or_2s.value == Approx(20.0));
-  o.dutch_roll_period_s = 1.0;
-  CHECK(measure_small_input_bank_change(tr, o).within_dutch_roll_period_or_2s.value ==
-        Approx(10.0));
-  o.dutch_roll_period_s.reset();
-  CHECK(reason_code(measure_small_input_bank_change(tr, o).within_1_7_dutch_roll_periods.reason) ==
-        reason::missing_parameter);
+  CHECK(reason_code(measure_small_input_bank_change(tr, o).reason) == reason::missing_parameter);
+  o.window_dutch_roll_periods = 0.0;
+  o.window_minimum_s = 2.0;  // no T_d needed for a fixed window
+  CHECK(measure_small_input_bank_change(tr, o).value == Approx(10.0));
+  o.window_minimum_s = 0.0;
+  CHECK(reason_code(measure_small_input_bank_change(tr, o).reason) == reason::missing_parameter);
 }

@@ -33,6 +33,7 @@ struct CheckArgs {
   std::string criteria_file;
   std::optional<std::string> out_dir, json_file, junit_file;
   std::vector<std::string> gate;  // configuration ids; empty = all
+  std::vector<std::string> conditions, configurations;  // scope; empty = all
   bool gate_on_disagreement =
       false;  // a gated verdict whose reading disagrees with the model fails
   std::optional<int> level;

@@ -50,6 +50,12 @@ enum class ManeuverPurpose {
 std::string_view maneuver_purpose_name(ManeuverPurpose p);
 bool parse_maneuver_purpose(std::string_view name, ManeuverPurpose& out);
 
+// Largest control deflection or bank angle a maneuver may name (no control or bank angle
+// exists beyond it), and the longest hold or record (1e4 s: hours of flight; a record of
+// 4e5 s ran past a minute).
+inline constexpr double kMaxManeuverMagnitude_deg = 180.0;
+inline constexpr double kMaxManeuverTime_s = 1.0e4;
+
 struct ManeuverSpec {
   std::string id;  // unique within a plan, e.g. "aileron_step_6"
   ManeuverKind kind = ManeuverKind::rudder_doublet;
@@ -62,9 +68,28 @@ struct ManeuverSpec {
   double stop_bank_change_deg = std::numeric_limits<double>::quiet_NaN();  // NaN = no stop rule
   double duration_s = 30.0;  // length of the simulated record
   std::string note;          // which choices the thesis leaves open, and the one made
+
+  // Sizing to the airplane (NaN = not used). A plan entry may state its input and record in
+  // the airplane's own terms; evaluation::size_for_airplane turns them into the numbers above
+  // from the case (control travel) and the linear model (tau_R, T_d) before simulating, and
+  // the note says what was chosen:
+  //   magnitude_fraction_of_travel  magnitude_deg = fraction x the control's travel
+  //                                 (case [aircraft] aileron_travel_deg / rudder_travel_deg)
+  //   hold_roll_time_constants      a pulse's hold_s = N x tau_R (roll-mode root)
+  //   duration_dutch_roll_periods   duration_s = max(duration_s, end of input + N x T_d)
+  // "Step until the bank has changed 90 deg, at most N s" is stop_bank_change_deg = 90 with
+  // hold_s = N.
+  double magnitude_fraction_of_travel = std::numeric_limits<double>::quiet_NaN();
+  double hold_roll_time_constants = std::numeric_limits<double>::quiet_NaN();
+  double duration_dutch_roll_periods = std::numeric_limits<double>::quiet_NaN();
+
+  bool sized_to_airplane() const {
+    return !std::isnan(magnitude_fraction_of_travel) || !std::isnan(hold_roll_time_constants) ||
+           !std::isnan(duration_dutch_roll_periods);
+  }
 };
 
-// The thesis's test plan with every open timing named (docs/test-plan.md):
+// The thesis's test plan with every open timing named (docs/case-format.md, "Test plan"):
 //   rudder_doublet_5   +5 deg 1 s, -5 deg 1 s (complete at 2 s), 40 s record
 //   aileron_pulse_5    5 deg for 2 s (Ch. III "1 or 2 sec"), 12 s record
 //   bank_release_20    20 deg bank, controls free, 60 s record

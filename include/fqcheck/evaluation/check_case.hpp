@@ -5,7 +5,9 @@
 // with provenance, verdicts) for the reports.
 //
 // Grading context per condition: the aircraft's Class, the condition's Flight Phase
-// Category, the Level asked for. T_d, zeta_d and tau_R for the maneuvers that need them come
+// Category, flight phase and speed range (case file), the Level asked for. Plan entries sized
+// to the airplane are resolved per configuration (size_for_airplane); waivers of the case
+// are attached to their verdicts (Verdict::waiver) and left out of the gate. T_d, zeta_d and tau_R for the maneuvers that need them come
 // from the configuration's rudder-doublet and aileron-pulse traces (evaluation/trace_metrics.hpp),
 // else from the eigenvalues; |phi/beta|_d from the eigenvector of the Dutch-roll mode.
 #include <functional>
@@ -54,6 +56,9 @@ struct CaseResult {
 struct CheckOptions {
   int level = 1;
   std::vector<std::string> gate;  // configuration ids; empty = all
+  // Scope (check --condition / --config): ids to check; empty = every one. Ids a case does
+  // not have are skipped for that case (the CLI checks that each names something).
+  std::vector<std::string> conditions, configurations;
   ParameterSet parameter_overrides;
   SimulationOptions simulation;
 };
@@ -69,7 +74,8 @@ struct CheckResult {
   std::vector<std::string> condition_scope, configuration_scope;
   std::vector<CaseResult> cases;
 
-  // True when every verdict of every gated configuration is pass or not_applicable.
+  // True when every verdict of every gated configuration is pass or not_applicable; waived
+  // verdicts (Verdict::waiver) are left out.
   bool gated_pass() const;
   // Aggregate verdicts of gated configurations with Verdict::model_disagreement set.
   std::size_t gated_model_disagreements() const;
@@ -104,12 +110,37 @@ void mark_model_disagreements(ConfigurationResult& cfg);
 // trend of |phi| can be read; the note says so. Other maneuvers unchanged.
 ManeuverSpec record_for_modes(const ManeuverSpec& spec, const modal::ModalAnalysis& modes);
 
+// A plan entry sized to the airplane (core/maneuver.hpp, "Sizing to the airplane"):
+//   magnitude_fraction_of_travel  magnitude_deg = fraction x the case's aileron or rudder travel
+//   hold_roll_time_constants      hold_s = N x tau_R, tau_R = -1 / lambda of the model's roll
+//                                 root
+//   duration_dutch_roll_periods   duration_s = max(duration_s, end of the timed input + N x
+//                                 T_d), T_d = 2 pi / omega_d of the model's Dutch-roll pair
+//                                 (end of input = start for a held or stop-rule step), at most
+//                                 kMaxManeuverTime_s
+// and the note says what was chosen. An entry the model cannot size (no real roll root, no
+// Dutch-roll pair and no duration_s) is an InputError naming the case file, the entry and the
+// condition / configuration. Other entries are returned unchanged.
+ManeuverSpec size_for_airplane(const ManeuverSpec& spec, const modal::ModalAnalysis& modes,
+                               const CaseFile& c, std::string_view condition_id,
+                               std::string_view configuration_id);
+
+// The waiver of `c` that applies to a verdict of a condition / configuration, if any.
+const Waiver* find_waiver(const CaseFile& c, const criteria::Verdict& v,
+                          std::string_view condition_id, std::string_view configuration_id);
+
+// Every waiver's requirement must name a requirement (id or paragraph) of the criteria:
+// InputError at the waiver otherwise.
+void check_waivers(const CaseFile& c, const criteria::Criteria& criteria);
+
 CaseResult check_case(const CaseFile& c, const criteria::Criteria& criteria,
                       const CheckOptions& options);
 
 // The roll-performance requirement for k at a Level (Tables IX / the thesis's 30 deg in 2 s),
 // or nullopt when the criteria have no row for the Class/Category.
 std::optional<criteria::RollPerformanceRequirement> roll_performance_for(
-    const criteria::Criteria& criteria, AircraftClass c, FlightPhaseCategory cat, int level);
+    const criteria::Criteria& criteria, AircraftClass c, FlightPhaseCategory cat, int level,
+    std::optional<std::string> flight_phase = std::nullopt,
+    std::optional<SpeedRange> speed_range = std::nullopt);
 
 }  // namespace fqcheck::evaluation

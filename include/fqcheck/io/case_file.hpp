@@ -80,6 +80,8 @@ struct CaseFile {
   std::string aircraft_name;
   AircraftClass aircraft_class = AircraftClass::III;
   std::string description;
+  // Control travel from neutral to a stop, deg (plan entries may be sized by it).
+  std::optional<double> aileron_travel_deg, rudder_travel_deg;
   std::vector<ConditionSpec> conditions;
   std::vector<ConfigurationSpec> configurations;
   std::optional<std::vector<ManeuverSpec>> test_plan;  // overrides the criteria's plan

@@ -15,9 +15,10 @@
 //   command, right sideslip), else 0, with a note.
 // * window ends are linearly interpolated; extrema inside by a three-point parabola.
 // Applicability of the small-input requirements (open point 16): the largest bank change
-// in the command direction within 1.7 T_d (3.3.2.2.1) and within max(T_d, 2 s)
-// (3.3.2.4.1) of the step, both as metric small_input_bank_change (the criteria compare
-// them with 60 deg).
+// in the command direction within a window of max(periods x T_d, minimum_s) from the step,
+// metric small_input_bank_change. The window is the criteria file's (applicability
+// window_dutch_roll_periods / window_minimum_s): 8785C 3.3.2.2.1 says 1.7 T_d, 3.3.2.4.1
+// max(T_d, 2 s); the criteria compare the change with 60 deg.
 #include <optional>
 #include <string>
 
@@ -44,14 +45,12 @@ Measurement measure_sideslip_max_change(const Trace& trace,
 struct SmallInputBankChangeOptions {
   std::string channel{channels::bank};
   double input_start_s = 0.0;
-  std::optional<double> dutch_roll_period_s;  // required
+  std::optional<double> dutch_roll_period_s;  // required when window_dutch_roll_periods > 0
+  double window_dutch_roll_periods = 1.7;     // window = max(periods x T_d, minimum_s)
+  double window_minimum_s = 0.0;
   RollDirection direction = RollDirection::right;
 };
-struct SmallInputBankChangeResult {
-  Measurement within_1_7_dutch_roll_periods;   // 3.3.2.2.1 window
-  Measurement within_dutch_roll_period_or_2s;  // 3.3.2.4.1 window
-};
-SmallInputBankChangeResult measure_small_input_bank_change(
-    const Trace& trace, const SmallInputBankChangeOptions& options = {});
+Measurement measure_small_input_bank_change(const Trace& trace,
+                                            const SmallInputBankChangeOptions& options = {});
 
 }  // namespace fqcheck::measure

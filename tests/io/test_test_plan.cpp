@@ -4,10 +4,10 @@
 #include <string>
 
 #include "fqcheck/core/error.hpp"
-#include "fqcheck/criteria/test_plan.hpp"
+#include "fqcheck/io/test_plan.hpp"
 
 using namespace fqcheck;
-using namespace fqcheck::criteria;
+using namespace fqcheck::io;
 
 namespace {
 std::vector<ManeuverSpec> parse(const std::string& text) {

@@ -1,5 +1,5 @@
 #pragma once
-// Private helper of the criteria loader and the test-plan parser: strict reading of a TOML
+// Internal helper of the io area, used by every TOML reader of fqcheck (criteria files, test plans, case files): strict reading of a TOML
 // table (every key known, every value of the right type), errors as fqcheck::InputError with
 // file:line:column and the dotted key.
 #include <toml++/toml.h>
@@ -12,7 +12,7 @@
 
 #include "fqcheck/core/error.hpp"
 
-namespace fqcheck::criteria::detail {
+namespace fqcheck::io::reading {
 
 std::string_view node_type_name(const toml::node& n);
 SourceLocation location_of(const toml::node& n, const std::string& file, std::string key);
@@ -57,4 +57,4 @@ const toml::table& expect_table(const toml::node& n, const std::string& file,
                                 const std::string& key);
 double expect_number(const toml::node& n, const std::string& file, const std::string& key);
 
-}  // namespace fqcheck::criteria::detail
+}  // namespace fqcheck::io::reading

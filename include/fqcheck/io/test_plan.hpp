@@ -24,10 +24,10 @@
 
 #include "fqcheck/core/maneuver.hpp"
 
-namespace fqcheck::criteria {
+namespace fqcheck::io {
 
 // `file` names the source in errors; `key` is the array's key ("test_plan").
 std::vector<ManeuverSpec> parse_test_plan(const toml::array& plan, const std::string& file,
                                           const std::string& key = "test_plan");
 
-}  // namespace fqcheck::criteria
+}  // namespace fqcheck::io

@@ -1,10 +1,10 @@
-#include "toml_reader.hpp"
+#include "fqcheck/io/internal/toml_reader.hpp"
 
 #include <fmt/format.h>
 
 #include <algorithm>
 
-namespace fqcheck::criteria::detail {
+namespace fqcheck::io::reading {
 
 std::string_view node_type_name(const toml::node& n) {
   switch (n.type()) {
@@ -181,4 +181,4 @@ const toml::table& expect_table(const toml::node& n, const std::string& file,
   return *n.as_table();
 }
 
-}  // namespace fqcheck::criteria::detail
+}  // namespace fqcheck::io::reading
