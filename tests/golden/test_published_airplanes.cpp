@@ -17,6 +17,7 @@
 
 #include "fqcheck/criteria/engine.hpp"
 #include "fqcheck/criteria/loader.hpp"
+#include "fqcheck/evaluation/check_case.hpp"
 #include "fqcheck/evaluation/model_metrics.hpp"
 #include "fqcheck/io/case_file.hpp"
 #include "fqcheck/measure/metrics.hpp"
@@ -256,4 +257,61 @@ TEST_CASE(
     }
   }
   CHECK(compared == 3 * doc["mode"].as_array()->size());
+}
+
+TEST_CASE(
+    "example cases: every 8785C requirement graded with their own plans and Levels of the "
+    "published modes",
+    "[golden][published][examples]") {
+  // cases/navion.toml and cases/b747.toml carry their own test plan and envelope. With them
+  // no requirement is left indeterminate (by the plan, the envelope or anything else), and
+  // the Levels of 3.3.1.1-3.3.1.3 equal those the source's printed modes give
+  // (published_modes.toml rows for the same derivatives).
+  const auto doc = published_table();
+  const auto cr = criteria::load_criteria(testing::source_path("criteria/mil-f-8785c.toml"));
+  struct Example {
+    std::string file, data_file;
+    std::map<std::string, std::string> condition_to_data;
+  };
+  const std::vector<Example> examples{
+      {"cases/navion.toml", "navion.toml", {{"cruise", "fc1_dimensional"}}},
+      {"cases/b747.toml", "b747.toml", {{"fc1", "fc1"}, {"fc5", "fc5"}, {"fc7", "fc7"}}}};
+  std::size_t compared = 0;
+  for (const auto& ex : examples) {
+    const auto c = load_case(testing::source_path(ex.file));
+    REQUIRE(c.test_plan);
+    const auto result = evaluation::check_case(c, cr, {});
+    REQUIRE(result.conditions.size() == ex.condition_to_data.size());
+    for (const auto& cond : result.conditions) {
+      const auto& cfg = cond.configurations.front();
+      // The plan flown is the case's.
+      REQUIRE(cfg.maneuvers.size() == c.test_plan->size());
+      const toml::table* row = nullptr;
+      for (const auto& node : *doc["mode"].as_array()) {
+        const auto& t = *node.as_table();
+        if (t["case"].value_or(std::string()) == ex.data_file &&
+            t["condition"].value_or(std::string()) == ex.condition_to_data.at(cond.condition.id))
+          row = &t;
+      }
+      REQUIRE(row);
+      PublishedModes published(*row, cfg.modes);
+      criteria::GradingContext ctx;
+      ctx.aircraft_class = c.aircraft_class;
+      ctx.category = cond.condition.category;
+      const auto from_published = criteria::grade(cr, ctx, {}, &published, &published);
+      for (const auto& v : cfg.verdicts) {
+        if (!v.aggregate) continue;
+        INFO(ex.file << " / " << cond.condition.id << " " << v.paragraph << ": " << v.reason);
+        CHECK(v.status != criteria::VerdictStatus::indeterminate);
+        if (v.basis != "modes" || v.paragraph == "3.3.1.4") continue;
+        for (const auto& p : from_published) {
+          if (!p.aggregate || p.requirement_id != v.requirement_id) continue;
+          CHECK(p.status == v.status);
+          CHECK(p.level_achieved == v.level_achieved);
+          ++compared;
+        }
+      }
+    }
+  }
+  CHECK(compared == 3 * 4);  // 3.3.1.1-3.3.1.3 at four conditions
 }
