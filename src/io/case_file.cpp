@@ -279,7 +279,7 @@ constexpr std::array<std::string_view, 6> kVarNames{"beta", "betadot", "p", "r",
 DerivativeTriple read_derivatives(const Reader& rd, const toml::table& t, const std::string& ctx,
                                   bool non_dimensional, double unit_factor) {
   DerivativeTriple d;
-  std::vector<std::string_view> allowed{"form", "unit", "primed", "axes", "source"};
+  std::vector<std::string_view> allowed{"form", "unit", "primed", "axes", "side_force", "source"};
   std::vector<std::string> keys;
   for (char axis : {'Y', 'l', 'n'}) {
     for (auto v : kVarNames) {
@@ -302,7 +302,7 @@ DerivativeTriple read_derivatives(const Reader& rd, const toml::table& t, const 
           {rd.file(), static_cast<long>(src.begin.line), static_cast<long>(src.begin.column),
            Reader::join(ctx, std::string(k.str()))},
           fmt::format("unknown derivative or key (expected {} names such as {}, or form, unit, "
-                      "primed, axes, source)",
+                      "primed, axes, side_force, source)",
                       non_dimensional ? "non-dimensional" : "dimensional", keys.front()));
     }
   }
@@ -332,7 +332,24 @@ DerivativeTriple read_derivatives(const Reader& rd, const toml::table& t, const 
   return d;
 }
 
-ConditionSpec read_condition(const Reader& rd, const toml::table& t, std::size_t index) {
+struct ControlSigns;
+void apply_control_signs(DerivativeTriple& d, const ControlSigns& s);
+
+// Signs of the source's control derivatives against the project's (positive aileron rolls
+// right, positive rudder is trailing edge left): -1 flips every *_da / *_dr derivative.
+struct ControlSigns {
+  double aileron = 1.0, rudder = 1.0;
+};
+
+void apply_control_signs(DerivativeTriple& d, const ControlSigns& s) {
+  for (auto* axis : {&d.Y, &d.L, &d.N}) {
+    (*axis)[static_cast<std::size_t>(DerivativeVariable::da)] *= s.aileron;
+    (*axis)[static_cast<std::size_t>(DerivativeVariable::dr)] *= s.rudder;
+  }
+}
+
+ConditionSpec read_condition(const Reader& rd, const toml::table& t, std::size_t index,
+                             const ControlSigns& signs) {
   const std::string ctx = fmt::format("condition[{}]", index);
   rd.check_keys(t, ctx,
                 {"id", "name", "category", "true_airspeed_ft_s", "altitude_ft",
@@ -399,26 +416,81 @@ ConditionSpec read_condition(const Reader& rd, const toml::table& t, std::size_t
     const std::string mctx = cctx + ".mass";
     const auto& m = rd.table(*mn, mctx);
     rd.check_keys(m, mctx,
-                  {"density_slug_ft3", "wing_area_ft2", "span_ft", "weight_lb", "ixx_body_slug_ft2",
-                   "izz_body_slug_ft2", "ixz_body_slug_ft2", "source"});
+                  {"density_slug_ft3", "dynamic_pressure_psf", "wing_area_ft2", "span_ft",
+                   "weight_lb", "ixx_body_slug_ft2", "izz_body_slug_ft2", "ixz_body_slug_ft2",
+                   "ixx_stability_slug_ft2", "izz_stability_slug_ft2", "ixz_stability_slug_ft2",
+                   "source"});
     MassProperties mp;
-    mp.density_slug_ft3 = rd.require_positive(m, "density_slug_ft3", mctx);
-    rd.require_range(m, "density_slug_ft3", mctx, mp.density_slug_ft3, 1e-7, 0.01,
-                     "slug/ft^3; sea level is 0.00238");
-    mp.wing_area_ft2 = rd.require_positive(m, "wing_area_ft2", mctx);
-    mp.span_ft = rd.require_positive(m, "span_ft", mctx);
-    mp.weight_lb = rd.require_positive(m, "weight_lb", mctx);
-    mp.body_axes.ix_slug_ft2 = rd.require_positive(m, "ixx_body_slug_ft2", mctx);
-    mp.body_axes.iz_slug_ft2 = rd.require_positive(m, "izz_body_slug_ft2", mctx);
-    mp.body_axes.ixz_slug_ft2 = rd.optional_number(m, "ixz_body_slug_ft2", mctx, 0.0);
+    // Air: the density, or the dynamic pressure as many sources print it (rho = 2 q / U0^2).
+    if (m.get("density_slug_ft3") && m.get("dynamic_pressure_psf")) {
+      rd.fail(*m.get("dynamic_pressure_psf"), mctx + ".dynamic_pressure_psf",
+              "give either density_slug_ft3 or dynamic_pressure_psf, not both");
+    }
+    if (m.get("density_slug_ft3")) {
+      mp.density_slug_ft3 = rd.require_positive(m, "density_slug_ft3", mctx);
+    } else if (m.get("dynamic_pressure_psf")) {
+      const double q = rd.require_positive(m, "dynamic_pressure_psf", mctx);
+      mp.density_slug_ft3 = 2.0 * q / (fc.true_airspeed_ft_s * fc.true_airspeed_ft_s);
+    }
+    if (mp.density_slug_ft3 > 0.0) {
+      rd.require_range(m, m.get("density_slug_ft3") ? "density_slug_ft3" : "dynamic_pressure_psf",
+                       mctx, mp.density_slug_ft3, 1e-7, 0.01,
+                       "slug/ft^3 (as density; 2 q / U0^2 for a dynamic pressure); sea level is "
+                       "0.00238");
+    }
+    // Geometry and weight: needed by non-dimensional derivatives only (checked there).
+    if (m.get("wing_area_ft2")) mp.wing_area_ft2 = rd.require_positive(m, "wing_area_ft2", mctx);
+    if (m.get("span_ft")) mp.span_ft = rd.require_positive(m, "span_ft", mctx);
+    if (m.get("weight_lb")) mp.weight_lb = rd.require_positive(m, "weight_lb", mctx);
+    // Inertias in body axes (rotated by alpha0 to stability axes) or in stability axes
+    // (rotated back to body axes for body-axis unprimed derivatives).
+    const bool body = m.get("ixx_body_slug_ft2") || m.get("izz_body_slug_ft2") ||
+                      m.get("ixz_body_slug_ft2");
+    const bool stab = m.get("ixx_stability_slug_ft2") || m.get("izz_stability_slug_ft2") ||
+                      m.get("ixz_stability_slug_ft2");
+    if (body && stab) {
+      rd.fail(m, mctx, "give the inertias in body axes or in stability axes, not both");
+    }
+    const double alpha = fc.trim_alpha_deg / deg_per_rad;
+    if (body) {
+      mp.body_axes.ix_slug_ft2 = rd.require_positive(m, "ixx_body_slug_ft2", mctx);
+      mp.body_axes.iz_slug_ft2 = rd.require_positive(m, "izz_body_slug_ft2", mctx);
+      mp.body_axes.ixz_slug_ft2 = rd.optional_number(m, "ixz_body_slug_ft2", mctx, 0.0);
+      c.stability_inertias = stability_axis_inertias(mp.body_axes, alpha);
+    } else if (stab) {
+      Inertias in;
+      in.ix_slug_ft2 = rd.require_positive(m, "ixx_stability_slug_ft2", mctx);
+      in.iz_slug_ft2 = rd.require_positive(m, "izz_stability_slug_ft2", mctx);
+      in.ixz_slug_ft2 = rd.optional_number(m, "ixz_stability_slug_ft2", mctx, 0.0);
+      c.stability_inertias = in;
+      mp.body_axes = stability_axis_inertias(in, -alpha);
+    }
     c.mass = mp;
-    c.stability_inertias = stability_axis_inertias(mp.body_axes, fc.trim_alpha_deg / deg_per_rad);
-    if (!(c.stability_inertias->ix_slug_ft2 > 0.0 && c.stability_inertias->iz_slug_ft2 > 0.0 &&
+    if (c.stability_inertias &&
+        !(c.stability_inertias->ix_slug_ft2 > 0.0 && c.stability_inertias->iz_slug_ft2 > 0.0 &&
           c.stability_inertias->ix_slug_ft2 * c.stability_inertias->iz_slug_ft2 >
               c.stability_inertias->ixz_slug_ft2 * c.stability_inertias->ixz_slug_ft2)) {
       rd.fail(m, mctx, "inertias are not physically consistent (need Ix Iz > Ixz^2)");
     }
   }
+  // What a [mass] table must hold for a use: `keys` names what is missing.
+  auto need_mass = [&](bool air_and_geometry, const char* why) {
+    const toml::node* mn = t.get("mass");
+    if (!c.mass || !mn) rd.fail(t, cctx + ".mass", fmt::format("{} need a [mass] table", why));
+    std::vector<std::string> missing;
+    if (air_and_geometry) {
+      if (!(c.mass->density_slug_ft3 > 0.0)) missing.push_back("density_slug_ft3 or dynamic_pressure_psf");
+      if (!(c.mass->wing_area_ft2 > 0.0)) missing.push_back("wing_area_ft2");
+      if (!(c.mass->span_ft > 0.0)) missing.push_back("span_ft");
+      if (!(c.mass->weight_lb > 0.0)) missing.push_back("weight_lb");
+    }
+    if (!c.stability_inertias) missing.push_back("inertias (ixx/izz[/ixz]_body_slug_ft2 or _stability_slug_ft2)");
+    if (!missing.empty()) {
+      std::string list;
+      for (const auto& x : missing) list += (list.empty() ? "" : ", ") + x;
+      rd.fail(*mn, cctx + ".mass", fmt::format("{} need {}", why, list));
+    }
+  };
 
   const std::string dctx = cctx + ".derivatives";
   const auto& d = rd.table(rd.require(t, "derivatives", cctx), dctx);
@@ -432,13 +504,15 @@ ConditionSpec read_condition(const Reader& rd, const toml::table& t, std::size_t
             fmt::format("unknown derivative unit '{}' (expected per_deg or per_rad)", unit));
   }
   if (form == "non_dimensional") {
-    if (!c.mass) rd.fail(t, cctx + ".mass", "non-dimensional derivatives need a [mass] table");
-    if (d.get("primed") || d.get("axes")) {
+    need_mass(true, "non-dimensional derivatives");
+    if (d.get("primed") || d.get("axes") || d.get("side_force")) {
       rd.fail(d, dctx,
-              "non-dimensional derivatives are stability-axis; 'primed'/'axes' do not apply");
+              "non-dimensional derivatives are stability-axis; 'primed'/'axes'/'side_force' do "
+              "not apply");
     }
     NonDimensionalDerivatives nd;
     static_cast<DerivativeTriple&>(nd) = read_derivatives(rd, d, dctx, true, factor);
+    apply_control_signs(nd, signs);
     const auto dim =
         dimensionalise(nd, *c.mass, *c.stability_inertias, fc.true_airspeed_ft_s, fc.gravity_ft_s2);
     fc.derivatives = prime(dim, *c.stability_inertias);
@@ -457,12 +531,22 @@ ConditionSpec read_condition(const Reader& rd, const toml::table& t, std::size_t
     }
     DimensionalDerivatives dim;
     static_cast<DerivativeTriple&>(dim) = read_derivatives(rd, d, dctx, false, factor);
+    apply_control_signs(dim, signs);
+    // Side force as printed: an acceleration (ft/s^2 per rad, the default), or divided by
+    // the airspeed (1/s per rad: Y_v = Y_beta / U0, Y*_dr = Y_dr / U0, as CR-2144 and
+    // CR-96008 print it), multiplied by U0 here.
+    const std::string side = rd.optional_string(d, "side_force", dctx, "acceleration");
+    if (side == "over_airspeed") {
+      for (auto& y : dim.Y) y *= fc.true_airspeed_ft_s;
+    } else if (side != "acceleration") {
+      rd.fail(*d.get("side_force"), dctx + ".side_force",
+              fmt::format("unknown side-force form '{}' (expected acceleration or over_airspeed)",
+                          printable(side)));
+    }
     if (primed) {
       static_cast<DerivativeTriple&>(fc.derivatives) = dim;
     } else {
-      if (!c.mass) {
-        rd.fail(d, dctx, "unprimed derivatives need the inertias of a [mass] table to prime them");
-      }
+      need_mass(false, "unprimed derivatives (to prime them)");
       const Inertias in =
           fc.axes == DerivativeAxes::body ? c.mass->body_axes : *c.stability_inertias;
       fc.derivatives = prime(dim, in);
@@ -722,11 +806,30 @@ PublishedValues read_published(const Reader& rd, const toml::table& t, std::size
   const auto& v = rd.table(rd.require(t, "values", ctx), ctx + ".values");
   for (const auto& [k, val] : v) {
     const std::string key(k.str());
+    // Sources print the roll and spiral roots as 1/T (1/s; STI's 1/T_S > 0 = convergent).
+    if (key == "roll_mode_inverse_time_constant" || key == "spiral_inverse_time_constant") {
+      const double x = rd.number(val, ctx + ".values." + key);
+      if (x == 0.0 || (key == "roll_mode_inverse_time_constant" && !(x > 0.0))) {
+        rd.fail(val, ctx + ".values." + key,
+                key == "roll_mode_inverse_time_constant"
+                    ? "1/T_R must be positive (a stable roll mode)"
+                    : "1/T_S = 0 is a neutral spiral: give spiral_time_to_double instead");
+      }
+      if (key == "roll_mode_inverse_time_constant") {
+        p.values[std::string(measure::metric::roll_mode_time_constant)] = 1.0 / x;
+      } else if (x > 0.0) {
+        p.values[std::string(measure::metric::spiral_time_to_half)] = std::log(2.0) / x;
+      } else {
+        p.values[std::string(measure::metric::spiral_time_to_double)] = std::log(2.0) / -x;
+      }
+      continue;
+    }
     if (!measure::find_metric(key)) {
       const auto& src = k.source();
       throw InputError({rd.file(), static_cast<long>(src.begin.line),
                         static_cast<long>(src.begin.column), ctx + ".values." + key},
-                       "unknown metric id (see measure/metrics.hpp)");
+                       "unknown metric id (see measure/metrics.hpp; also "
+                       "roll_mode_inverse_time_constant, spiral_inverse_time_constant)");
     }
     p.values[key] = rd.number(val, ctx + ".values." + key);
   }
@@ -750,7 +853,7 @@ CaseFile parse_table(const toml::table& root, const std::string& name) {
   const auto& ac = rd.table(rd.require(root, "aircraft", ""), "aircraft");
   rd.check_keys(ac, "aircraft",
                 {"name", "class", "description", "source", "aileron_travel_deg",
-                 "rudder_travel_deg"});
+                 "rudder_travel_deg", "aileron_positive", "rudder_positive"});
   c.aircraft_name = rd.require_string(ac, "name", "aircraft");
   const std::string cls = rd.require_string(ac, "class", "aircraft");
   if (auto k = parse_aircraft_class(cls)) {
@@ -760,6 +863,30 @@ CaseFile parse_table(const toml::table& root, const std::string& name) {
             fmt::format("unknown aircraft Class '{}' (expected I, II-L, II-C, III or IV)", cls));
   }
   c.description = rd.optional_string(ac, "description", "aircraft");
+  // The source's sign conventions (the project's: positive aileron rolls right, positive
+  // rudder is trailing edge left, Ch. I of the thesis).
+  ControlSigns signs;
+  if (const auto* n = ac.get("aileron_positive")) {
+    const std::string v = rd.string(*n, "aircraft.aileron_positive");
+    if (v == "left_roll") {
+      signs.aileron = -1.0;
+    } else if (v != "right_roll") {
+      rd.fail(*n, "aircraft.aileron_positive",
+              fmt::format("'{}': expected right_roll (the project's convention) or left_roll",
+                          printable(v)));
+    }
+  }
+  if (const auto* n = ac.get("rudder_positive")) {
+    const std::string v = rd.string(*n, "aircraft.rudder_positive");
+    if (v == "trailing_edge_right") {
+      signs.rudder = -1.0;
+    } else if (v != "trailing_edge_left") {
+      rd.fail(*n, "aircraft.rudder_positive",
+              fmt::format("'{}': expected trailing_edge_left (the project's convention) or "
+                          "trailing_edge_right",
+                          printable(v)));
+    }
+  }
   for (const char* key : {"aileron_travel_deg", "rudder_travel_deg"}) {
     if (!ac.get(key)) continue;
     const double v = rd.require_positive(ac, key, "aircraft");
@@ -774,7 +901,7 @@ CaseFile parse_table(const toml::table& root, const std::string& name) {
   std::set<std::string> ids;
   for (std::size_t i = 0; i < conds.size(); ++i) {
     const auto& t = rd.table(*conds.get(i), fmt::format("condition[{}]", i));
-    c.conditions.push_back(read_condition(rd, t, i));
+    c.conditions.push_back(read_condition(rd, t, i, signs));
     // Condition ids name report pages: ids differing only in case would be one file on a
     // case-insensitive file system.
     std::string folded = c.conditions.back().condition.id;

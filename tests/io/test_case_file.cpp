@@ -2,6 +2,9 @@
 // rejected with one message naming file, line and key.
 #include <Eigen/Eigenvalues>
 #include <catch2/catch.hpp>
+#include <algorithm>
+#include <cmath>
+#include <complex>
 #include <fstream>
 #include <sstream>
 
@@ -258,5 +261,133 @@ TEST_CASE("ids that name report files are validated where they enter, with a loc
   } catch (const InputError& e) {
     CHECK_THAT(std::string(e.what()), Catch::Contains("duplicate condition id"));
     CHECK(e.where().line > 0);
+  }
+}
+
+namespace {
+std::string navion_text() {
+  std::ifstream in(fqcheck::testing::data_path("airplanes/navion.toml"));
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+std::string replaced(std::string s, const std::string& from, const std::string& to) {
+  const auto at = s.find(from);
+  REQUIRE(at != std::string::npos);
+  return s.replace(at, from.size(), to);
+}
+std::vector<std::complex<double>> roots_of(const CaseFile& c, const std::string& cond) {
+  Eigen::EigenSolver<Eigen::MatrixXd> es(build_system(c, cond, "basic").linear().A);
+  std::vector<std::complex<double>> ev(es.eigenvalues().begin(), es.eigenvalues().end());
+  std::sort(ev.begin(), ev.end(), [](auto a, auto b) {
+    return a.real() != b.real() ? a.real() < b.real() : a.imag() < b.imag();
+  });
+  return ev;
+}
+void same_roots(const CaseFile& a, const CaseFile& b, const std::string& cond, double rel) {
+  const auto ea = roots_of(a, cond), eb = roots_of(b, cond);
+  REQUIRE(ea.size() == eb.size());
+  for (std::size_t i = 0; i < ea.size(); ++i) {
+    CAPTURE(i, ea[i], eb[i]);
+    CHECK(std::abs(ea[i] - eb[i]) <= rel * std::max(std::abs(ea[i]), 1e-6));
+  }
+}
+}  // namespace
+
+TEST_CASE("published data as printed: side force over airspeed, dynamic pressure, stability "
+          "inertias, sign conventions",
+          "[io][case]") {
+  const std::string text = navion_text();
+  const auto base = parse_case(text, "navion.toml");
+  // Teper Table X-E prints Y_v = -0.2543 1/s and Y*_dr = 0.0708 1/s; the file holds them
+  // multiplied by VT0 = 176 ft/s.
+  auto over = replaced(text, "Y_beta = -44.7568", "Y_beta = -0.2543");
+  over = replaced(over, "Y_dr = 12.4608", "Y_dr = 0.0708");
+  over = replaced(over, "axes = \"stability\"\nprimed = true",
+                  "axes = \"stability\"\nside_force = \"over_airspeed\"\nprimed = true");
+  same_roots(base, parse_case(over, "navion.toml"), "fc1_dimensional", 1e-12);
+  // Table X-A's qbar = 36.8 psf instead of rho = 2 qbar / VT0^2 (the file's 0.002376033).
+  const auto q = replaced(text, "density_slug_ft3 = 0.002376033", "dynamic_pressure_psf = 36.8");
+  same_roots(base, parse_case(q, "navion.toml"), "fc1_nondim", 1e-6);
+  // The report's inertias are stability-axis values (header of the file): given as such, the
+  // true alpha0 = 0.6 deg no longer rotates them.
+  auto stab = replaced(text,
+                       "ixx_body_slug_ft2 = 1048.0\nizz_body_slug_ft2 = 3530.0\n"
+                       "ixz_body_slug_ft2 = 0.0",
+                       "ixx_stability_slug_ft2 = 1048.0\nizz_stability_slug_ft2 = 3530.0\n"
+                       "ixz_stability_slug_ft2 = 0.0");
+  stab = replaced(stab, "trim_alpha_deg = 0.0              # see below",
+                  "trim_alpha_deg = 0.6              # see below");
+  const auto sc = parse_case(stab, "navion.toml");
+  same_roots(base, sc, "fc1_nondim", 1e-12);
+  // Body-axis values derived back from them: Ix_b = Ix_s cos^2 a + Iz_s sin^2 a (Ixz_s = 0).
+  const double a = 0.6 * M_PI / 180.0;
+  CHECK(sc.condition("fc1_nondim").mass->body_axes.ix_slug_ft2 ==
+        Approx(1048.0 * std::cos(a) * std::cos(a) + 3530.0 * std::sin(a) * std::sin(a)));
+  // A source whose positive aileron rolls left and whose positive rudder is trailing edge
+  // right: its control derivatives are the negatives, and the model is the same.
+  std::string flipped = replaced(text, "class = \"I\"\n",
+                                 "class = \"I\"\naileron_positive = \"left_roll\"\n"
+                                 "rudder_positive = \"trailing_edge_right\"\n");
+  for (const auto& [from, to] :
+       std::vector<std::pair<std::string, std::string>>{{"Y_dr = 12.4608", "Y_dr = -12.4608"},
+                                                        {"L_da = 28.984", "L_da = -28.984"},
+                                                        {"L_dr = 2.548", "L_dr = -2.548"},
+                                                        {"N_da = -0.2218", "N_da = 0.2218"},
+                                                        {"N_dr = -4.597", "N_dr = 4.597"}})
+    flipped = replaced(flipped, from, to);
+  const auto fl = parse_case(flipped, "navion.toml");
+  const auto b0 = build_system(base, "fc1_dimensional", "basic").linear().B;
+  const auto b1 = build_system(fl, "fc1_dimensional", "basic").linear().B;
+  REQUIRE(b0.rows() == b1.rows());
+  REQUIRE(b0.cols() == b1.cols());
+  CHECK((b0 - b1).cwiseAbs().maxCoeff() < 1e-12);
+}
+
+TEST_CASE("published values as 1/T", "[io][case]") {
+  const std::string text = navion_text() + R"(
+[[published]]
+condition = "fc1_dimensional"
+configuration = "basic"
+source = "Teper Tables X-G/X-H"
+values = { roll_mode_inverse_time_constant = 8.435, spiral_inverse_time_constant = 0.00876 }
+)";
+  const auto c = parse_case(text, "navion.toml");
+  const auto& v = c.published.back().values;
+  CHECK(v.at("roll_mode_time_constant") == Approx(1.0 / 8.435));
+  CHECK(v.at("spiral_time_to_half") == Approx(std::log(2.0) / 0.00876));
+  const auto divergent = replaced(text, "spiral_inverse_time_constant = 0.00876",
+                                  "spiral_inverse_time_constant = -0.0112");
+  CHECK(parse_case(divergent, "navion.toml").published.back().values.at("spiral_time_to_double") ==
+        Approx(std::log(2.0) / 0.0112));
+}
+
+TEST_CASE("incomplete or contradictory published-data keys are refused where written",
+          "[io][case]") {
+  const std::string text = navion_text();
+  struct Row {
+    std::string from, to, key, message;
+  };
+  const std::vector<Row> rows{
+      {"density_slug_ft3 = 0.002376033", "density_slug_ft3 = 0.002376033\ndynamic_pressure_psf = 36.8",
+       "condition.fc1_nondim.mass.dynamic_pressure_psf", "not both"},
+      {"weight_lb = 2750.0\n", "", "condition.fc1_nondim.mass", "weight_lb"},
+      {"axes = \"stability\"\nprimed = true", "axes = \"stability\"\nside_force = \"per_v\"\nprimed = true",
+       "condition.fc1_dimensional.derivatives.side_force", "unknown side-force form"},
+      {"class = \"I\"\n", "class = \"I\"\naileron_positive = \"up\"\n", "aircraft.aileron_positive",
+       "right_roll"},
+      {"ixz_body_slug_ft2 = 0.0", "ixz_body_slug_ft2 = 0.0\nizz_stability_slug_ft2 = 3530.0",
+       "condition.fc1_nondim.mass", "not both"},
+  };
+  for (const auto& r : rows) {
+    CAPTURE(r.to);
+    try {
+      (void)parse_case(replaced(text, r.from, r.to), "navion.toml");
+      FAIL("accepted");
+    } catch (const InputError& e) {
+      CHECK(e.where().line > 0);
+      CHECK(e.where().key == r.key);
+      CHECK_THAT(e.what(), Catch::Contains(r.message));
+    }
   }
 }
