@@ -958,7 +958,7 @@ CaseFile parse_table(const toml::table& root, const std::string& name) {
       const bool aileron = control_axis(m.kind) == ControlAxis::aileron;
       if (!(aileron ? c.aileron_travel_deg : c.rudder_travel_deg)) {
         const auto& t = *rd.array(*pn, "test_plan").get(i);
-        rd.fail(t, fmt::format("test_plan[{}].magnitude_fraction_of_travel", i),
+        rd.fail(t, fmt::format("test_plan.{}.magnitude_fraction_of_travel", m.id),
                 fmt::format("maneuver '{}' is sized by the {} travel, but [aircraft] gives no {}",
                             m.id, aileron ? "aileron" : "rudder",
                             aileron ? "aileron_travel_deg" : "rudder_travel_deg"));

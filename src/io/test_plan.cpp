@@ -6,6 +6,7 @@
 #include <limits>
 #include <set>
 
+#include "fqcheck/io/atomic_file.hpp"
 #include "fqcheck/io/internal/toml_reader.hpp"
 
 namespace fqcheck::io {
@@ -18,15 +19,28 @@ std::vector<ManeuverSpec> parse_test_plan(const toml::array& plan, const std::st
   for (const auto& node : plan) {
     const std::string path = fmt::format("{}[{}]", key, index++);
     const auto& t = reading::expect_table(node, file, path);
-    reading::TableReader r(
-        t, file, path,
-        {"id", "kind", "purpose", "magnitude_deg", "start_s", "hold_s", "second_hold_s",
-         "initial_bank_deg", "stop_bank_change_deg", "duration_s", "note",
-         "magnitude_fraction_of_travel", "hold_roll_time_constants",
-         "duration_dutch_roll_periods"});
+    auto reader = [&](const std::string& at) {
+      return reading::TableReader(
+          t, file, at,
+          {"id", "kind", "purpose", "magnitude_deg", "start_s", "hold_s", "second_hold_s",
+           "initial_bank_deg", "stop_bank_change_deg", "duration_s", "note",
+           "magnitude_fraction_of_travel", "hold_roll_time_constants",
+           "duration_dutch_roll_periods"});
+    };
+    // Keys are named by the entry's id ("test_plan.aileron_step_20.hold_s"), as case files
+    // name conditions and configurations; by its index while the id itself is in question.
+    std::string at = path;
+    if (const auto* idn = t.get("id"); idn && idn->is_string() && is_safe_id(**idn->as_string()))
+      at = fmt::format("{}.{}", key, **idn->as_string());
+    const auto r = reader(at);
     ManeuverSpec m;
     m.id = r.string("id");
-    if (m.id.empty()) r.fail(*r.find("id"), "id", "id must not be empty");
+    if (!is_safe_id(m.id)) {
+      r.fail(*r.find("id"), "id",
+             fmt::format("invalid maneuver id '{}': ids name maneuvers in reports, JSON and "
+                         "JUnit, so they must be {}",
+                         printable(m.id), kSafeIdRule));
+    }
     if (!ids.insert(m.id).second) {
       r.fail(*r.find("id"), "id", fmt::format("duplicate maneuver id '{}'", m.id));
     }

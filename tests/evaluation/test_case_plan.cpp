@@ -104,19 +104,19 @@ TEST_CASE("bad case test plans are refused with a located message", "[evaluation
   const std::vector<Row> rows{
       {"[[test_plan]]\nid = \"x\"\nkind = \"bogus\"\npurpose = \"custom\"\nmagnitude_deg = 1\n"
        "duration_s = 5\n",
-       "test_plan[0].kind", "unknown maneuver kind"},
+       "test_plan.x.kind", "unknown maneuver kind"},
       {"[[test_plan]]\nid = \"x\"\nkind = \"aileron-step\"\npurpose = \"custom\"\n"
        "magnitude_deg = 1\nduration_s = 5\nfoo = 1\n",
-       "test_plan[0].foo", "unknown key"},
+       "test_plan.x.foo", "unknown key"},
       {"[[test_plan]]\nid = \"x\"\nkind = \"aileron-step\"\npurpose = \"custom\"\n"
        "magnitude_fraction_of_travel = 0.5\nduration_s = 5\n",
-       "test_plan[0].magnitude_fraction_of_travel", "aileron_travel_deg"},
+       "test_plan.x.magnitude_fraction_of_travel", "aileron_travel_deg"},
       {"[[test_plan]]\nid = \"x\"\nkind = \"aileron-step\"\npurpose = \"custom\"\n"
        "hold_roll_time_constants = 2\nmagnitude_deg = 1\nduration_s = 5\n",
-       "test_plan[0].hold_roll_time_constants", "only a pulse"},
+       "test_plan.x.hold_roll_time_constants", "only a pulse"},
       {"[[test_plan]]\nid = \"x\"\nkind = \"aileron-step\"\npurpose = \"custom\"\n"
        "magnitude_deg = 1\nduration_s = 4e5\n",
-       "test_plan[0].duration_s", "longer than"},
+       "test_plan.x.duration_s", "longer than"},
       {"[[waiver]]\nrequirement = \"3.3.2.4\"\nreason = \"r\"\n", "waiver[0].reference",
        "missing required key"},
       {"[[waiver]]\nrequirement = \"3.3.2.4\"\nreason = \" \"\nreference = \"DR-1\"\n",

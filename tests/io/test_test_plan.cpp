@@ -88,39 +88,43 @@ TEST_CASE("test plan: failures name line, column and key", "[test_plan]") {
       {"unknown kind",
        head +
            "kind = \"aileron-kick\"\npurpose = \"small_roll\"\nmagnitude_deg = 1\nduration_s = 5\n",
-       3, "test_plan[0].kind", "unknown maneuver kind"},
+       3, "test_plan.a.kind", "unknown maneuver kind"},
       {"unknown purpose",
        head + "kind = \"aileron-step\"\npurpose = \"roll\"\nmagnitude_deg = 1\nduration_s = 5\n", 4,
-       "test_plan[0].purpose", "unknown maneuver purpose"},
+       "test_plan.a.purpose", "unknown maneuver purpose"},
       {"unknown key",
        head + "kind = \"aileron-step\"\npurpose = \"small_roll\"\nmagnitude = 1\nduration_s = 5\n",
-       5, "test_plan[0].magnitude", "unknown key"},
+       5, "test_plan.a.magnitude", "unknown key"},
       {"wrong type",
        head + "kind = \"aileron-step\"\npurpose = \"small_roll\"\nmagnitude_deg = "
               "\"1\"\nduration_s = 5\n",
-       5, "test_plan[0].magnitude_deg", "expected a number"},
+       5, "test_plan.a.magnitude_deg", "expected a number"},
       {"missing duration",
        head + "kind = \"aileron-step\"\npurpose = \"small_roll\"\nmagnitude_deg = 1\n", 1,
-       "test_plan[0].duration_s", "missing required key"},
+       "test_plan.a.duration_s", "missing required key"},
       {"doublet without second hold",
        head + "kind = \"rudder-doublet\"\npurpose = \"dutch_roll\"\nmagnitude_deg = 5\nhold_s = "
               "1\nduration_s = 5\n",
-       1, "test_plan[0].second_hold_s", "missing required key"},
+       1, "test_plan.a.second_hold_s", "missing required key"},
       {"pulse held forever",
        head + "kind = \"aileron-pulse\"\npurpose = \"roll_mode\"\nmagnitude_deg = 5\nhold_s = "
               "inf\nduration_s = 5\n",
-       6, "test_plan[0].hold_s", "finite hold"},
+       6, "test_plan.a.hold_s", "finite hold"},
       {"release with magnitude",
        head + "kind = \"bank-release\"\npurpose = \"spiral\"\nmagnitude_deg = 5\ninitial_bank_deg "
               "= 20\nduration_s = 5\n",
-       5, "test_plan[0].magnitude_deg", "no control magnitude"},
+       5, "test_plan.a.magnitude_deg", "no control magnitude"},
       {"duplicate id",
        head +
            "kind = \"aileron-step\"\npurpose = \"small_roll\"\nmagnitude_deg = 1\nduration_s = "
            "5\n" +
            head +
            "kind = \"aileron-step\"\npurpose = \"small_roll\"\nmagnitude_deg = 1\nduration_s = 5\n",
-       8, "test_plan[1].id", "duplicate maneuver id"},
+       8, "test_plan.a.id", "duplicate maneuver id"},
+      {"unsafe id",
+       "[[test_plan]]\nid = \"a/b\"\nkind = \"aileron-step\"\npurpose = \"small_roll\"\n"
+       "magnitude_deg = 1\nduration_s = 5\n",
+       2, "test_plan[0].id", "invalid maneuver id"},
   };
   for (const auto& r : rows) {
     CAPTURE(r.what);
