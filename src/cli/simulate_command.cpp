@@ -1,22 +1,37 @@
 #include <fmt/format.h>
 
 #include <iostream>
-#include <sstream>
 
 #include "fqcheck/cli/commands.hpp"
 #include "fqcheck/cli/outputs.hpp"
-#include "fqcheck/io/atomic_file.hpp"
 #include "fqcheck/io/case_file.hpp"
-#include "fqcheck/io/csv.hpp"
+#include "fqcheck/report/trace_output.hpp"
 #include "fqcheck/sim/simulate.hpp"
+
+#ifndef FQCHECK_VERSION
+#define FQCHECK_VERSION "unknown"
+#endif
 
 namespace fqcheck::cli {
 
+// `fqcheck simulate`: one maneuver of one configuration, written as CSV
+// (report/trace_output.hpp): --csv FILE gets a plain CSV (header first, units in the column
+// names) and its metadata in FILE.json beside it, both published atomically, the CSV streamed
+// to disk; without --csv the plain CSV goes to standard output and the metadata nowhere.
 int run_simulate(const SimulateArgs& a) {
+  // Where the metadata goes (docs/results-format.md section 5). A --metadata
+  // sidecar|comments|none option is to be added in app.cpp / commands.hpp.
+  const report::TraceMetadata metadata = report::TraceMetadata::sidecar;
   const auto c = load_case(a.case_file);
   const ParameterSet overrides = parameter_overrides(a.parameters, {&c});
   const auto sys = build_system(c, a.condition, a.configuration, overrides);
-  if (a.csv) check_output_targets({}, {{"--csv", *a.csv}});  // links, FIFOs: refused up front
+  if (a.csv) {  // links, FIFOs, two names for one file: refused up front
+    std::vector<FileTarget> targets{{"--csv", *a.csv}};
+    if (metadata == report::TraceMetadata::sidecar) {
+      targets.push_back({"--csv (metadata sidecar)", report::trace_sidecar_path(*a.csv)});
+    }
+    check_output_targets({}, targets);
+  }
   // A test-plan id (the default plan or the case's own) or the short KIND:MAGNITUDE form.
   std::optional<ManeuverSpec> m;
   for (const auto& x : c.test_plan ? *c.test_plan : default_test_plan()) {
@@ -67,15 +82,21 @@ int run_simulate(const SimulateArgs& a) {
                      fmt::format("unknown integrator '{}' (odeint or exact)", a.integrator));
   }
   const auto r = simulate(sys, *m, o);
-  const auto trace = r.trace.with_metadata("case", c.path)
-                         .with_metadata("condition", a.condition)
-                         .with_metadata("configuration", a.configuration);
-  std::ostringstream out;
-  io::write_trace_csv(trace, out);
+  // The provenance goes with the trace's own metadata, without copying the trace.
+  report::TraceOutputOptions out;
+  out.metadata = metadata;
+  out.tool_version = FQCHECK_VERSION;
+  out.extra_metadata = {
+      {"case", c.path}, {"condition", a.condition}, {"configuration", a.configuration}};
+  for (const auto& [name, value] : overrides) {  // --set: a study stays traceable
+    out.extra_metadata["parameter_override." + name] = fmt::format("{}", value);
+  }
   if (a.csv) {
-    write_file_atomically(*a.csv, out.str());
+    for (const auto& p : report::write_trace_files(r.trace, *a.csv, out)) {
+      std::cout << "wrote " << p.string() << "\n";
+    }
   } else {
-    std::cout << out.str();
+    report::write_trace_stream(r.trace, std::cout, out);
   }
   for (const auto& iv : r.clipped) {
     std::cerr << fmt::format("note: {} clipped at its {} limit from {:.4f} s to {:.4f} s\n",

@@ -582,22 +582,23 @@ std::string quote_if_needed(const std::string& s) {
   return out + "\"";
 }
 
-std::string header_for(const Channel& c) {
+// The header text of a channel as a CSV parser returns it (before quoting).
+std::string header_text_for(const Channel& c) {
   if (c.unit.empty()) {
     // A bare name that happens to end in a token would read back with a unit: use "[]".
     for (const auto& t : kTokens) {
       if (c.name.size() > t.token.size() + 1 && c.name.ends_with(t.token) &&
           c.name[c.name.size() - t.token.size() - 1] == '_') {
-        return quote_if_needed(c.name + " []");
+        return c.name + " []";
       }
     }
-    if (!c.name.empty() && c.name.back() == ']') return quote_if_needed(c.name + " []");
-    return quote_if_needed(c.name);
+    if (!c.name.empty() && c.name.back() == ']') return c.name + " []";
+    return c.name;
   }
   if (auto tok = suffix_token_for_unit(c.unit); tok && c.name.back() != ']') {
-    return quote_if_needed(c.name + "_" + *tok);
+    return c.name + "_" + *tok;
   }
-  return quote_if_needed(c.name + " [" + c.unit + "]");
+  return c.name + " [" + c.unit + "]";
 }
 
 void append_number(std::string& out, double v) {
@@ -718,19 +719,30 @@ Trace read_trace_csv_file(const std::filesystem::path& path, CsvReadOptions opti
   return table_to_trace(read_csv_file(path, std::move(options)));
 }
 
-void write_trace_csv(const Trace& trace, std::ostream& out) {
+std::vector<std::string> trace_csv_headers(const Trace& trace) {
+  std::vector<std::string> out{"time_s"};
+  out.reserve(trace.channels().size() + 1);
+  for (const auto& c : trace.channels()) out.push_back(header_text_for(c));
+  return out;
+}
+
+void write_trace_csv(const Trace& trace, std::ostream& out, const CsvWriteOptions& options) {
   std::string buf;
   buf.reserve(kChunkBytes + 4096);
-  buf += "# ";
-  buf += kMagic;
-  buf += '\n';
-  for (const auto& [key, value] : trace.metadata()) {
-    buf += "# " + escape_metadata(key) + " = " + escape_metadata(value) + "\n";
+  if (options.metadata_comments) {
+    buf += "# ";
+    buf += kMagic;
+    buf += '\n';
+    std::map<std::string, std::string> metadata = trace.metadata();
+    for (const auto& [key, value] : options.extra_metadata) metadata[key] = value;
+    for (const auto& [key, value] : metadata) {
+      buf += "# " + escape_metadata(key) + " = " + escape_metadata(value) + "\n";
+    }
   }
-  buf += "time_s";
-  for (const auto& c : trace.channels()) {
-    buf += ',';
-    buf += header_for(c);
+  const auto headers = trace_csv_headers(trace);
+  for (std::size_t k = 0; k < headers.size(); ++k) {
+    if (k) buf += ',';
+    buf += quote_if_needed(headers[k]);
   }
   buf += '\n';
   const auto& time = trace.time();
@@ -752,6 +764,7 @@ void write_trace_csv(const Trace& trace, std::ostream& out) {
     if (buf.size() >= kChunkBytes) {
       out.write(buf.data(), static_cast<std::streamsize>(buf.size()));
       buf.clear();
+      if (!out) return;  // the caller checks the stream (a full disk)
     }
   }
   out.write(buf.data(), static_cast<std::streamsize>(buf.size()));

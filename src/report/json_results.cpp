@@ -3,6 +3,8 @@
 #include <cmath>
 #include <set>
 
+#include "fqcheck/report/verdict_counts.hpp"
+
 namespace fqcheck::report {
 
 namespace {
@@ -138,39 +140,24 @@ class IdAllocator {
   std::set<std::string> used_;
 };
 
-struct Counts {
-  int pass = 0, fail = 0, indeterminate = 0, not_applicable = 0;
-  void add(cr::VerdictStatus s) {
-    switch (s) {
-      case cr::VerdictStatus::pass:
-        ++pass;
-        break;
-      case cr::VerdictStatus::fail:
-        ++fail;
-        break;
-      case cr::VerdictStatus::indeterminate:
-        ++indeterminate;
-        break;
-      case cr::VerdictStatus::not_applicable:
-        ++not_applicable;
-        break;
-    }
-  }
-  void add(const Counts& o) {
-    pass += o.pass;
-    fail += o.fail;
-    indeterminate += o.indeterminate;
-    not_applicable += o.not_applicable;
-  }
-  bool ok() const { return fail == 0 && indeterminate == 0; }
-  json to_json() const {
-    return {{"pass", pass},
-            {"fail", fail},
-            {"indeterminate", indeterminate},
-            {"not_applicable", not_applicable},
-            {"total", pass + fail + indeterminate + not_applicable}};
-  }
-};
+json counts_json(const VerdictCounts& n) {
+  return {{"pass", n.pass},
+          {"fail", n.fail},
+          {"indeterminate", n.indeterminate},
+          {"not_applicable", n.not_applicable},
+          {"waived", n.waived},
+          {"total", n.total()}};
+}
+
+// Empty scope fields of a waiver mean "every": written as null.
+json waiver_json(const Waiver& w) {
+  const auto every = [](const std::string& x) { return x.empty() ? json(nullptr) : json(x); };
+  return {{"requirement", w.requirement},
+          {"configuration", every(w.configuration)},
+          {"condition", every(w.condition)},
+          {"reason", w.reason},
+          {"reference", w.reference}};
+}
 
 json modes_json(const modal::ModalAnalysis& a) {
   json j;
@@ -248,7 +235,7 @@ std::string case_name(const CaseFile& c) {
 
 struct ConfigurationJson {
   json doc;
-  Counts counts;
+  VerdictCounts counts;
 };
 
 ConfigurationJson configuration_json(const ev::ConfigurationResult& cfg) {
@@ -326,7 +313,7 @@ ConfigurationJson configuration_json(const ev::ConfigurationResult& cfg) {
     return extra.back().second;
   };
 
-  Counts counts;
+  VerdictCounts counts;
   json verdicts = json::array();
   for (const auto& v : cfg.verdicts) {
     json o;
@@ -370,12 +357,13 @@ ConfigurationJson configuration_json(const ev::ConfigurationResult& cfg) {
     json used = json::array();
     for (const auto& x : v.measurements) used.push_back(find_id(x, v.maneuver_id));
     o["measurement_ids"] = std::move(used);
+    o["waiver"] = v.waiver ? waiver_json(*v.waiver) : json(nullptr);
     verdicts.push_back(std::move(o));
-    if (v.aggregate) counts.add(v.status);
+    counts.add(v);
   }
   j["configuration_measurements"] = std::move(extra_json);
   j["verdicts"] = std::move(verdicts);
-  j["counts"] = counts.to_json();
+  j["counts"] = counts_json(counts);
   return {std::move(j), counts};
 }
 
@@ -400,8 +388,17 @@ json check_result_to_json(const ev::CheckResult& r) {
   root["criteria"] = {
       {"file", r.criteria_file}, {"spec", r.criteria_spec}, {"title", r.criteria_title}};
   root["level"] = r.level;
+  json overrides = json::array();
+  for (const auto& [name, value] : r.parameter_overrides) {
+    json o{{"name", name}};
+    put_number(o, "value", value);
+    overrides.push_back(std::move(o));
+  }
+  root["parameter_overrides"] = std::move(overrides);
+  root["condition_scope"] = r.condition_scope;
+  root["configuration_scope"] = r.configuration_scope;
 
-  Counts all, gated;
+  VerdictCounts all, gated;
   json per_configuration = json::array();
   json cases = json::array();
   for (const auto& c : r.cases) {
@@ -425,12 +422,13 @@ json check_result_to_json(const ev::CheckResult& r) {
         auto [doc, counts] = configuration_json(cfg);
         all.add(counts);
         if (cfg.gated) gated.add(counts);
-        per_configuration.push_back({{"case", case_name(c.case_file)},
-                                     {"condition", fc.id},
-                                     {"configuration", cfg.id},
-                                     {"gated", cfg.gated},
-                                     {"result", counts.ok() ? "pass" : "fail"},
-                                     {"counts", counts.to_json()}});
+        per_configuration.push_back(
+            {{"case", case_name(c.case_file)},
+             {"condition", fc.id},
+             {"configuration", cfg.id},
+             {"gated", cfg.gated},
+             {"result", std::string(configuration_status_name(configuration_status(counts)))},
+             {"counts", counts_json(counts)}});
         configurations.push_back(std::move(doc));
       }
       k["configurations"] = std::move(configurations);
@@ -443,8 +441,8 @@ json check_result_to_json(const ev::CheckResult& r) {
   const bool pass = r.gated_pass();
   root["summary"] = {{"gated_pass", pass},
                      {"result", pass ? "pass" : "fail"},
-                     {"counts", all.to_json()},
-                     {"gated_counts", gated.to_json()},
+                     {"counts", counts_json(all)},
+                     {"gated_counts", counts_json(gated)},
                      {"configurations", per_configuration}};
   return root;
 }

@@ -2,12 +2,17 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <cmath>
 #include <optional>
+#include <set>
 #include <stdexcept>
+#include <vector>
 
 #include "fqcheck/io/atomic_file.hpp"
 #include "fqcheck/measure/metrics.hpp"
+#include "fqcheck/report/json_results.hpp"
+#include "fqcheck/report/verdict_counts.hpp"
 
 namespace fqcheck::report {
 namespace {
@@ -25,6 +30,11 @@ std::string num(double v, int digits = 3) {
   return fmt::format("{:.{}g}", v, digits);
 }
 
+// A unit after a number: none for dimensionless ("" or "1") values.
+std::string unit_suffix(const std::string& unit) {
+  return (unit.empty() || unit == "1") ? std::string() : " " + unit;
+}
+
 const measure::Measurement* find(const ManeuverResult& m, std::string_view metric) {
   for (const auto& x : m.measurements) {
     if (x.metric == metric) return &x;
@@ -32,10 +42,13 @@ const measure::Measurement* find(const ManeuverResult& m, std::string_view metri
   return nullptr;
 }
 
-// A measured value, or "indet.(n)" with a footnote number for the reason.
+// A measured value, or "indet.(n)" with a footnote number for the reason. Footnotes are
+// numbered by first use, one per distinct reason, and name the configurations and metrics
+// they belong to (the maneuver is the cell's row).
 class Cells {
  public:
-  std::string value(const ManeuverResult* m, std::string_view metric, int digits = 3) {
+  std::string value(const ConfigurationResult& cfg, const ManeuverResult* m,
+                    std::string_view metric, int digits = 3) {
     if (!m) return "-";
     const auto* x = find(*m, metric);
     if (!x) return "-";
@@ -43,8 +56,13 @@ class Cells {
       if (std::isinf(x->value)) return x->value > 0 ? "inf" : "-inf";
       return num(x->value, digits);
     }
-    notes_.push_back(fmt::format("{} / {}: {}", m->spec.id, metric, x->reason));
-    return fmt::format("indet.<sup>{}</sup>", notes_.size());
+    const std::string reason = table_cell_escape(x->reason);
+    std::size_t n = 0;
+    while (n < notes_.size() && notes_[n].reason != reason) ++n;
+    if (n == notes_.size()) notes_.push_back({reason, {}, {}});
+    add_unique(notes_[n].configurations, cfg.name);
+    add_unique(notes_[n].metrics, std::string(metric));
+    return fmt::format("indet.<sup>{}</sup>", n + 1);
   }
   double raw(const ManeuverResult* m, std::string_view metric) const {
     if (!m) return NAN;
@@ -53,36 +71,150 @@ class Cells {
   }
   std::string footnotes() const {
     if (notes_.empty()) return "";
-    std::string out = "\nIndeterminate measurements:\n\n";
+    std::string out =
+        "\nIndeterminate measurements (configurations / metrics: reason; the maneuver is the "
+        "row of the cell):\n\n";
     for (std::size_t i = 0; i < notes_.size(); ++i) {
-      out += fmt::format("{}. {}\n", i + 1, notes_[i]);
+      out += fmt::format("{}. {} / {}: {}\n", i + 1, join(notes_[i].configurations),
+                         join(notes_[i].metrics), notes_[i].reason);
     }
     return out;
   }
 
  private:
-  std::vector<std::string> notes_;
+  struct Note {
+    std::string reason;
+    std::vector<std::string> configurations, metrics;  // first-use order
+  };
+  static void add_unique(std::vector<std::string>& v, const std::string& x) {
+    if (std::find(v.begin(), v.end(), x) == v.end()) v.push_back(x);
+  }
+  static std::string join(const std::vector<std::string>& v) {
+    std::string out;
+    for (const auto& x : v) out += (out.empty() ? "" : ", ") + x;
+    return out;
+  }
+  std::vector<Note> notes_;
 };
 
-std::optional<double> published(const CaseFile& c, const std::string& cond, const std::string& cfg,
-                                const std::string& maneuver, std::string_view metric,
-                                std::string* source = nullptr) {
+const PublishedValues* published_entry(const CaseFile& c, const std::string& cond,
+                                       const std::string& cfg, const std::string& maneuver,
+                                       std::string_view metric) {
   for (const auto& p : c.published) {
     if (p.condition != cond || p.configuration != cfg) continue;
     if (!p.maneuver.empty() && p.maneuver != maneuver) continue;
-    if (auto it = p.values.find(std::string(metric)); it != p.values.end()) {
-      if (source) *source = p.source;
-      return it->second;
-    }
+    if (p.values.count(std::string(metric))) return &p;
   }
-  return std::nullopt;
+  return nullptr;
 }
 
-std::string pub(const CaseFile& c, const std::string& cond, const std::string& cfg,
-                const std::string& maneuver, std::string_view metric) {
-  auto v = published(c, cond, cfg, maneuver, metric);
-  return v ? num(*v) : "";
+bool has_published(const CaseFile& c, const std::string& cond) {
+  for (const auto& p : c.published) {
+    if (p.condition == cond && !p.values.empty()) return true;
+  }
+  return false;
 }
+
+// The published values shown in one table, and their sources (named below the table).
+class Published {
+ public:
+  Published(const CaseFile& c, const std::string& condition) : c_(c), condition_(condition) {}
+
+  // The published value of `metric` for this configuration and maneuver as a cell ("" when
+  // none); its source is recorded for the table's legend.
+  std::string cell(const ConfigurationResult& cfg, const std::string& maneuver,
+                   std::string_view metric) {
+    const auto* p = published_entry(c_, condition_, cfg.id, maneuver, metric);
+    if (!p) return "";
+    note_source(p->source, cfg.name);
+    return num(p->values.at(std::string(metric)));
+  }
+  // A phase angle the source does not give although it gives p_osc/p_av for the input: "#".
+  std::string phase_cell(const ConfigurationResult& cfg, const std::string& maneuver,
+                         std::string_view metric) {
+    if (const auto v = cell(cfg, maneuver, metric); !v.empty()) return v;
+    const auto* po =
+        published_entry(c_, condition_, cfg.id, maneuver, id::roll_rate_oscillation_ratio);
+    if (!po) return "";
+    note_source(po->source, cfg.name);
+    has_hash_ = true;
+    return "#";
+  }
+  // The sources of the values shown, one line each with the configurations they serve, and
+  // the legend of "#"; "" when the table shows none.
+  std::string legend() const {
+    std::string out;
+    if (!sources_.empty()) {
+      out += "\nPublished values (for comparison, never graded):\n\n";
+      for (const auto& [source, cfgs] : sources_) {
+        std::string who;
+        for (const auto& n : cfgs) who += (who.empty() ? "" : ", ") + n;
+        out += fmt::format("- {}: {}\n", who, source);
+      }
+    }
+    if (has_hash_) {
+      out += "\n\"#\": the source gives p_osc/p_av for this input but no phase angle.\n";
+    }
+    return out;
+  }
+
+ private:
+  void note_source(const std::string& source, const std::string& cfg) {
+    for (auto& [s, cfgs] : sources_) {
+      if (s == source) {
+        if (std::find(cfgs.begin(), cfgs.end(), cfg) == cfgs.end()) cfgs.push_back(cfg);
+        return;
+      }
+    }
+    sources_.push_back({source, {cfg}});
+  }
+
+  const CaseFile& c_;
+  std::string condition_;
+  std::vector<std::pair<std::string, std::vector<std::string>>> sources_;  // first-use order
+  bool has_hash_ = false;
+};
+
+// A Markdown table whose optional columns (published values) are left out when every row
+// leaves them empty.
+class Table {
+ public:
+  void column(std::string header, bool optional = false) {
+    headers_.push_back(std::move(header));
+    optional_.push_back(optional);
+  }
+  void row(std::vector<std::string> cells) { rows_.push_back(std::move(cells)); }
+  std::string render() const {
+    std::vector<bool> keep(headers_.size(), true);
+    for (std::size_t k = 0; k < headers_.size(); ++k) {
+      if (!optional_[k]) continue;
+      keep[k] = false;
+      for (const auto& r : rows_) {
+        if (k < r.size() && !r[k].empty()) keep[k] = true;
+      }
+    }
+    std::string out = "|", rule = "|";
+    for (std::size_t k = 0; k < headers_.size(); ++k) {
+      if (!keep[k]) continue;
+      out += " " + headers_[k] + " |";
+      rule += "---|";
+    }
+    out += "\n" + rule + "\n";
+    for (const auto& r : rows_) {
+      out += "|";
+      for (std::size_t k = 0; k < headers_.size(); ++k) {
+        if (keep[k]) out += " " + (k < r.size() ? r[k] : std::string()) + " |";
+      }
+      out += "\n";
+    }
+    return out;
+  }
+
+ private:
+  std::vector<std::string> headers_;
+  std::vector<bool> optional_;
+  std::vector<std::vector<std::string>> rows_;
+};
 
 std::string status_word(const criteria::Verdict& v) {
   switch (v.status) {
@@ -98,10 +230,12 @@ std::string status_word(const criteria::Verdict& v) {
   return "?";
 }
 
-// The verdict word, marked when a reading it rests on disagrees with the linear model
-// (evaluation/model_cross_check.hpp) and when it is graded on the modes.
+// The verdict word, marked when it is waived (counted apart, never a pass), when a reading it
+// rests on disagrees with the linear model (evaluation/model_cross_check.hpp) and when it is
+// graded on the modes.
 std::string status_cell(const criteria::Verdict& v) {
   std::string s = status_word(v);
+  if (v.waiver) s += " (waived)";
   if (v.basis == "modes") s += " (modes)";
   if (v.model_disagreement) s += " (model disagrees)";
   return s;
@@ -114,6 +248,16 @@ std::string cross_check_value(double v) {
 
 std::string level_text(const criteria::Verdict& v) {
   return v.level_achieved ? fmt::format("{}", *v.level_achieved) : "-";
+}
+
+std::string value_text(const criteria::Verdict& v) {
+  return std::isnan(v.value) ? std::string("n/a") : num(v.value) + unit_suffix(v.unit);
+}
+
+std::string limit_text(const criteria::Verdict& v) {
+  if (std::isnan(v.limit)) return "-";
+  return fmt::format("{} {}{}", criteria::comparator_symbol(v.comparator), num(v.limit),
+                     unit_suffix(v.unit));
 }
 
 std::string matrix_cell(const criteria::Verdict& v) {
@@ -140,7 +284,59 @@ const ManeuverResult* maneuver(const ConfigurationResult& cfg, const std::string
   return nullptr;
 }
 
-// Requirement (rows, criteria order) x configuration (columns) table of aggregate verdicts.
+const criteria::Verdict* aggregate(const ConfigurationResult& cfg, const std::string& req) {
+  for (const auto& v : cfg.verdicts) {
+    if (v.aggregate && v.requirement_id == req) return &v;
+  }
+  return nullptr;
+}
+
+// The requirements of a condition's aggregate verdicts, in order of first appearance.
+std::vector<const criteria::Verdict*> requirements(const ConditionResult& cond) {
+  std::vector<const criteria::Verdict*> out;
+  std::set<std::string> seen;
+  for (const auto& cfg : cond.configurations) {
+    for (const auto& v : cfg.verdicts) {
+      if (v.aggregate && seen.insert(v.requirement_id).second) out.push_back(&v);
+    }
+  }
+  return out;
+}
+
+// What the maneuvers of one table are, from their definitions: "aileron-step of 20, 15 deg from
+// -45 deg bank, removed at a 90-deg bank change".
+std::string inputs_description(const std::vector<const ManeuverResult*>& ms) {
+  if (ms.empty()) return "none";
+  std::vector<std::string> kinds, magnitudes;
+  bool same_bank = true, same_stop = true;
+  for (const auto* m : ms) {
+    const std::string k(maneuver_kind_name(m->spec.kind));
+    if (std::find(kinds.begin(), kinds.end(), k) == kinds.end()) kinds.push_back(k);
+    const std::string mag = num(m->spec.magnitude_deg);
+    if (std::find(magnitudes.begin(), magnitudes.end(), mag) == magnitudes.end()) {
+      magnitudes.push_back(mag);
+    }
+    same_bank = same_bank && m->spec.initial_bank_deg == ms.front()->spec.initial_bank_deg;
+    const double a = m->spec.stop_bank_change_deg, b = ms.front()->spec.stop_bank_change_deg;
+    same_stop = same_stop && (a == b || (std::isnan(a) && std::isnan(b)));
+  }
+  std::string out;
+  for (const auto& k : kinds) out += (out.empty() ? "" : ", ") + k;
+  std::string mags;
+  for (const auto& x : magnitudes) mags += (mags.empty() ? "" : ", ") + x;
+  out += " of " + mags + " deg";
+  if (same_bank) {
+    const double b = ms.front()->spec.initial_bank_deg;
+    out += b == 0.0 ? std::string(" from wings level") : fmt::format(" from {} deg bank", num(b));
+  }
+  if (same_stop && std::isfinite(ms.front()->spec.stop_bank_change_deg)) {
+    out += fmt::format(", removed at a {}-deg bank change",
+                       num(ms.front()->spec.stop_bank_change_deg));
+  }
+  return out;
+}
+
+// Requirement (rows) x configuration (columns) table of aggregate verdicts.
 template <class Cell>
 std::string requirement_matrix(const ConditionResult& cond, Cell cell) {
   std::string out = "| requirement |";
@@ -150,26 +346,103 @@ std::string requirement_matrix(const ConditionResult& cond, Cell cell) {
     rule += "---|";
   }
   out += "\n" + rule + "\n";
-  if (cond.configurations.empty()) return out;
-  for (const auto& v0 : cond.configurations.front().verdicts) {
-    if (!v0.aggregate) continue;
-    out += fmt::format("| {} {} |", v0.paragraph, v0.title);
+  for (const auto* v0 : requirements(cond)) {
+    out += fmt::format("| {} {} |", v0->paragraph, v0->title);
     for (const auto& cfg : cond.configurations) {
-      for (const auto& v : cfg.verdicts) {
-        if (v.aggregate && v.requirement_id == v0.requirement_id) out += " " + cell(v) + " |";
-      }
+      const auto* v = aggregate(cfg, v0->requirement_id);
+      out += " " + (v ? cell(*v) : std::string("-")) + " |";
     }
     out += "\n";
   }
   return out;
 }
 
+std::string join_ids(const std::vector<std::string>& ids) {
+  std::string out;
+  for (const auto& x : ids) out += (out.empty() ? "" : ", ") + markdown_escape(x);
+  return out;
+}
+
 std::string header(const evaluation::CheckResult& r, const CaseResult& c) {
-  return fmt::format(
-      "Generated by fqcheck {} from case `{}` with criteria `{}` ({}, {}), Level {}.\n"
-      "Do not edit: regenerate with the README's main job.\n",
-      r.fqcheck_version, c.case_file.path, r.criteria_file, r.criteria_spec, r.criteria_title,
-      r.level);
+  std::string out =
+      fmt::format("Generated by fqcheck {} from `{}` with criteria `{}` ({}, {}), Level {}.\n",
+                  r.fqcheck_version, c.case_file.path, r.criteria_file, r.criteria_spec,
+                  r.criteria_title, r.level);
+  if (!r.parameter_overrides.empty()) {
+    std::string list;
+    for (const auto& [name, value] : r.parameter_overrides) {
+      list += fmt::format("{}{} = {}", list.empty() ? "" : ", ", markdown_escape(name), value);
+    }
+    out += "Parameter overrides (--set): " + list + ".\n";
+  }
+  if (!r.condition_scope.empty()) {
+    out += "Flight conditions checked (--condition): " + join_ids(r.condition_scope) + ".\n";
+  }
+  if (!r.configuration_scope.empty()) {
+    out += "Configurations checked (--config): " + join_ids(r.configuration_scope) + ".\n";
+  }
+  out += "Generated file: do not edit, run fqcheck again.\n";
+  return out;
+}
+
+// Verdict details: one row per requirement and configuration (aggregate verdicts), then the
+// notes of those verdicts grouped by requirement, each distinct text once with the
+// configurations it belongs to. Per-maneuver verdicts and their notes: JSON results.
+std::string verdict_details(const ConditionResult& cond) {
+  std::string out =
+      "| requirement | configuration | verdict | value | limit | margin | Level achieved | "
+      "governing maneuver |\n|---|---|---|---|---|---|---|---|\n";
+  const auto reqs = requirements(cond);
+  for (const auto* v0 : reqs) {
+    for (const auto& cfg : cond.configurations) {
+      const auto* v = aggregate(cfg, v0->requirement_id);
+      if (!v) continue;
+      const std::string g = governing_maneuver_id(cfg, *v);
+      out += fmt::format("| {} {} | {} | {} | {} | {} | {} | {} | {} |\n", v->spec, v->paragraph,
+                         cfg.name, status_cell(*v), value_text(*v), limit_text(*v), num(v->margin),
+                         level_text(*v), g.empty() ? "-" : table_cell_escape(g));
+    }
+  }
+  std::string notes;
+  for (const auto* v0 : reqs) {
+    // distinct text -> configurations, in first-use order
+    std::vector<std::pair<std::string, std::vector<std::string>>> said;
+    const auto say = [&](const std::string& text, const std::string& cfg) {
+      for (auto& [t, cfgs] : said) {
+        if (t == text) {
+          cfgs.push_back(cfg);
+          return;
+        }
+      }
+      said.push_back({text, {cfg}});
+    };
+    for (const auto& cfg : cond.configurations) {
+      const auto* v = aggregate(cfg, v0->requirement_id);
+      if (!v) continue;
+      if (v->waiver) {
+        say("**waived**: " + table_cell_escape(v->waiver->reason) + " (" +
+                table_cell_escape(v->waiver->reference) +
+                "); status kept: " + std::string(criteria::verdict_status_name(v->status)),
+            cfg.name);
+      }
+      if (!v->reason.empty()) say("reason: " + table_cell_escape(v->reason), cfg.name);
+      for (const auto& n : v->notes) say(table_cell_escape(n), cfg.name);
+    }
+    if (said.empty()) continue;
+    notes += fmt::format("\n**{} {} {}**\n\n", v0->spec, v0->paragraph, v0->title);
+    for (const auto& [text, cfgs] : said) {
+      std::string who;
+      for (const auto& c : cfgs) who += (who.empty() ? "" : ", ") + c;
+      notes += fmt::format("- {}: {}\n", who, text);
+    }
+  }
+  if (!notes.empty()) {
+    out +=
+        "\nNotes of the requirement verdicts, each said once with the configurations it "
+        "belongs to (per-maneuver verdicts and their notes: JSON results, --json).\n" +
+        notes;
+  }
+  return out;
 }
 
 std::string condition_page(const evaluation::CheckResult& r, const CaseResult& c,
@@ -186,10 +459,11 @@ std::string condition_page(const evaluation::CheckResult& r, const CaseResult& c
       aircraft_class_name(cf.aircraft_class), category_name(fc.category),
       num(fc.true_airspeed_ft_s, 5), num(fc.altitude_ft, 5), num(fc.flight_path_angle_deg),
       num(fc.trim_alpha_deg));
-  out +=
-      "Computed values are measured on simulated time histories exactly as the thesis's Chapter "
-      "III describes (docs/measurements.md); \"thesis\" columns are the thesis's analog-computer "
-      "results (Tables IV-XIV), shown for comparison only.\n\n";
+  out += "Computed values are measured on the time histories as docs/measurements.md defines them";
+  out += has_published(cf, fc.id)
+             ? "; \"published\" columns are values the case file records from its sources, "
+               "shown for comparison only (never graded).\n\n"
+             : ".\n\n";
 
   // Eigenvalues.
   out += "## Modes of the linear model (eigenvalues)\n\n";
@@ -225,125 +499,150 @@ std::string condition_page(const evaluation::CheckResult& r, const CaseResult& c
         others.empty() ? "-" : others);
   }
 
+  const ConfigurationResult* first =
+      cond.configurations.empty() ? nullptr : &cond.configurations.front();
+  const auto first_of = [&](ManeuverPurpose p) {
+    return first ? by_purpose(*first, p) : std::vector<const ManeuverResult*>{};
+  };
+
   // Dutch roll.
-  out += "\n## Dutch roll: 5-deg rudder doublet (thesis Tables V, VIII, XII)\n\n";
-  out +=
-      "| configuration | zeta | omega_n (rad/s) | zeta omega_n (rad/s) | T_d (s) | time to "
-      "steady state (s) | max rudder (deg) | max SAS rudder (deg) | thesis zeta | thesis "
-      "omega_n | thesis zeta omega_n |\n";
-  out += "|---|---|---|---|---|---|---|---|---|---|---|\n";
-  for (const auto& cfg : cond.configurations) {
-    for (const auto* m : by_purpose(cfg, ManeuverPurpose::dutch_roll)) {
-      // cells first, in column order (a braced list is evaluated left to right; function
-      // arguments are not, and the footnote numbers must not depend on the compiler)
-      const std::vector<std::string> c{cells.value(m, id::dutch_roll_damping_ratio),
-                                       cells.value(m, id::dutch_roll_natural_frequency),
-                                       cells.value(m, id::dutch_roll_damping_frequency_product),
-                                       cells.value(m, id::dutch_roll_period),
-                                       cells.value(m, id::time_to_steady_state),
-                                       cells.value(m, id::max_rudder_deflection),
-                                       cells.value(m, id::max_augmentation_rudder_deflection)};
-      out += fmt::format(
-          "| {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} |\n", cfg.name, c[0], c[1], c[2],
-          c[3], c[4], c[5], c[6], pub(cf, fc.id, cfg.id, m->spec.id, id::dutch_roll_damping_ratio),
-          pub(cf, fc.id, cfg.id, m->spec.id, id::dutch_roll_natural_frequency),
-          pub(cf, fc.id, cfg.id, m->spec.id, id::dutch_roll_damping_frequency_product));
+  {
+    out += fmt::format("\n## Dutch roll ({})\n\n",
+                       inputs_description(first_of(ManeuverPurpose::dutch_roll)));
+    Published pub(cf, fc.id);
+    Table t;
+    for (const char* h :
+         {"configuration", "zeta", "omega_n (rad/s)", "zeta omega_n (rad/s)", "T_d (s)",
+          "time to steady state (s)", "max rudder (deg)", "max augmentation rudder (deg)"}) {
+      t.column(h);
     }
+    for (const char* h : {"published zeta", "published omega_n", "published zeta omega_n"}) {
+      t.column(h, true);
+    }
+    for (const auto& cfg : cond.configurations) {
+      for (const auto* m : by_purpose(cfg, ManeuverPurpose::dutch_roll)) {
+        // cells in column order (a braced list is evaluated left to right; function arguments
+        // are not, and the footnote numbers must not depend on the compiler)
+        t.row({cfg.name, cells.value(cfg, m, id::dutch_roll_damping_ratio),
+               cells.value(cfg, m, id::dutch_roll_natural_frequency),
+               cells.value(cfg, m, id::dutch_roll_damping_frequency_product),
+               cells.value(cfg, m, id::dutch_roll_period),
+               cells.value(cfg, m, id::time_to_steady_state),
+               cells.value(cfg, m, id::max_rudder_deflection),
+               cells.value(cfg, m, id::max_augmentation_rudder_deflection),
+               pub.cell(cfg, m->spec.id, id::dutch_roll_damping_ratio),
+               pub.cell(cfg, m->spec.id, id::dutch_roll_natural_frequency),
+               pub.cell(cfg, m->spec.id, id::dutch_roll_damping_frequency_product)});
+      }
+    }
+    out += t.render() + pub.legend();
   }
 
-  // Large inputs.
-  out +=
-      "\n## Large aileron inputs: steps from -45 deg bank, removed at a 90-deg bank change "
-      "(thesis Tables VI, IX, XIII)\n\n";
-  out +=
-      "| delta_a (deg) | configuration | P2 % of P1 | phi(t) (deg) | K | beta at 90 deg (deg) | "
-      "beta / K (deg) | input removed at (s) | thesis P2 % | thesis phi(2 s) | thesis K | "
-      "thesis beta |\n";
-  out += "|---|---|---|---|---|---|---|---|---|---|---|---|\n";
   std::vector<std::string> large_ids, small_ids;
-  if (!cond.configurations.empty()) {
-    for (const auto* m : by_purpose(cond.configurations.front(), ManeuverPurpose::large_roll)) {
-      large_ids.push_back(m->spec.id);
+  for (const auto* m : first_of(ManeuverPurpose::large_roll)) large_ids.push_back(m->spec.id);
+  for (const auto* m : first_of(ManeuverPurpose::small_roll)) small_ids.push_back(m->spec.id);
+
+  // Large inputs.
+  {
+    out += fmt::format("\n## Large aileron inputs ({})\n\n",
+                       inputs_description(first_of(ManeuverPurpose::large_roll)));
+    Published pub(cf, fc.id);
+    Table t;
+    for (const char* h : {"delta_a (deg)", "configuration", "P2 % of P1", "phi(t) (deg)", "K",
+                          "beta at 90 deg (deg)", "beta / K (deg)", "input removed at (s)"}) {
+      t.column(h);
     }
-    for (const auto* m : by_purpose(cond.configurations.front(), ManeuverPurpose::small_roll)) {
-      small_ids.push_back(m->spec.id);
+    for (const char* h : {"published P2 %", "published phi(t)", "published K", "published beta"}) {
+      t.column(h, true);
     }
-  }
-  for (const auto& mid : large_ids) {
-    for (const auto& cfg : cond.configurations) {
-      const auto* m = maneuver(cfg, mid);
-      if (!m) continue;
-      const double beta = cells.raw(m, id::sideslip_at_90deg_bank_change);
-      const double k = cells.raw(m, id::roll_performance_ratio);
-      const std::vector<std::string> c{cells.value(m, id::roll_rate_first_minimum_ratio),
-                                       cells.value(m, id::bank_angle_at_time),
-                                       cells.value(m, id::roll_performance_ratio),
-                                       cells.value(m, id::sideslip_at_90deg_bank_change)};
-      out += fmt::format(
-          "| {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} |\n",
-          num(m->spec.magnitude_deg), cfg.name, c[0], c[1], c[2], c[3], num(std::abs(beta) / k),
-          std::isfinite(m->simulation.input_removed_s) ? num(m->simulation.input_removed_s, 4)
-                                                       : "-",
-          pub(cf, fc.id, cfg.id, mid, id::roll_rate_first_minimum_ratio),
-          pub(cf, fc.id, cfg.id, mid, id::bank_angle_at_time),
-          pub(cf, fc.id, cfg.id, mid, id::roll_performance_ratio),
-          pub(cf, fc.id, cfg.id, mid, id::sideslip_at_90deg_bank_change));
+    for (const auto& mid : large_ids) {
+      for (const auto& cfg : cond.configurations) {
+        const auto* m = maneuver(cfg, mid);
+        if (!m) continue;
+        const double beta = cells.raw(m, id::sideslip_at_90deg_bank_change);
+        const double k = cells.raw(m, id::roll_performance_ratio);
+        std::vector<std::string> row{num(m->spec.magnitude_deg), cfg.name};
+        for (auto metric : {id::roll_rate_first_minimum_ratio, id::bank_angle_at_time,
+                            id::roll_performance_ratio, id::sideslip_at_90deg_bank_change}) {
+          row.push_back(cells.value(cfg, m, metric));
+        }
+        row.push_back(num(std::abs(beta) / k));
+        row.push_back(std::isfinite(m->simulation.input_removed_s)
+                          ? num(m->simulation.input_removed_s, 4)
+                          : "-");
+        for (auto metric : {id::roll_rate_first_minimum_ratio, id::bank_angle_at_time,
+                            id::roll_performance_ratio, id::sideslip_at_90deg_bank_change}) {
+          row.push_back(pub.cell(cfg, mid, metric));
+        }
+        t.row(std::move(row));
+      }
     }
+    out += t.render() + pub.legend();
   }
 
   // Small inputs.
-  out += "\n## Small aileron inputs: steps from wings level (thesis Tables VII, X, XIV)\n\n";
-  out +=
-      "| delta_a (deg) | configuration | p_osc/p_av | psi_beta (deg) | angle p/beta (deg) | "
-      "phi(t) (deg) | K | Delta beta_max (deg) | Delta beta_max / K (deg) | thesis p_osc/p_av | "
-      "thesis psi_beta | thesis angle p/beta | thesis Delta beta_max |\n";
-  out += "|---|---|---|---|---|---|---|---|---|---|---|---|---|\n";
-  for (const auto& mid : small_ids) {
-    for (const auto& cfg : cond.configurations) {
-      const auto* m = maneuver(cfg, mid);
-      if (!m) continue;
-      const double db = cells.raw(m, id::sideslip_max_change);
-      const double k = cells.raw(m, id::roll_performance_ratio);
-      auto thesis_phase = [&](std::string_view metric) {
-        const auto v = published(cf, fc.id, cfg.id, mid, metric);
-        const auto po = published(cf, fc.id, cfg.id, mid, id::roll_rate_oscillation_ratio);
-        return v ? num(*v) : (po ? std::string("#") : std::string());
-      };
-      const std::vector<std::string> c{
-          cells.value(m, id::roll_rate_oscillation_ratio), cells.value(m, id::sideslip_phase, 4),
-          cells.value(m, id::roll_rate_sideslip_phase, 4), cells.value(m, id::bank_angle_at_time),
-          cells.value(m, id::roll_performance_ratio),      cells.value(m, id::sideslip_max_change)};
-      out += fmt::format(
-          "| {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} |\n",
-          num(m->spec.magnitude_deg), cfg.name, c[0], c[1], c[2], c[3], c[4], c[5],
-          num(std::abs(db) / k), pub(cf, fc.id, cfg.id, mid, id::roll_rate_oscillation_ratio),
-          thesis_phase(id::sideslip_phase), thesis_phase(id::roll_rate_sideslip_phase),
-          pub(cf, fc.id, cfg.id, mid, id::sideslip_max_change));
+  {
+    out += fmt::format("\n## Small aileron inputs ({})\n\n",
+                       inputs_description(first_of(ManeuverPurpose::small_roll)));
+    Published pub(cf, fc.id);
+    Table t;
+    for (const char* h :
+         {"delta_a (deg)", "configuration", "p_osc/p_av", "psi_beta (deg)", "angle p/beta (deg)",
+          "phi(t) (deg)", "K", "Delta beta_max (deg)", "Delta beta_max / K (deg)"}) {
+      t.column(h);
     }
+    for (const char* h : {"published p_osc/p_av", "published psi_beta", "published angle p/beta",
+                          "published Delta beta_max"}) {
+      t.column(h, true);
+    }
+    for (const auto& mid : small_ids) {
+      for (const auto& cfg : cond.configurations) {
+        const auto* m = maneuver(cfg, mid);
+        if (!m) continue;
+        const double db = cells.raw(m, id::sideslip_max_change);
+        const double k = cells.raw(m, id::roll_performance_ratio);
+        std::vector<std::string> row{num(m->spec.magnitude_deg), cfg.name,
+                                     cells.value(cfg, m, id::roll_rate_oscillation_ratio)};
+        row.push_back(cells.value(cfg, m, id::sideslip_phase, 4));
+        row.push_back(cells.value(cfg, m, id::roll_rate_sideslip_phase, 4));
+        row.push_back(cells.value(cfg, m, id::bank_angle_at_time));
+        row.push_back(cells.value(cfg, m, id::roll_performance_ratio));
+        row.push_back(cells.value(cfg, m, id::sideslip_max_change));
+        row.push_back(num(std::abs(db) / k));
+        row.push_back(pub.cell(cfg, mid, id::roll_rate_oscillation_ratio));
+        row.push_back(pub.phase_cell(cfg, mid, id::sideslip_phase));
+        row.push_back(pub.phase_cell(cfg, mid, id::roll_rate_sideslip_phase));
+        row.push_back(pub.cell(cfg, mid, id::sideslip_max_change));
+        t.row(std::move(row));
+      }
+    }
+    out += t.render() + pub.legend();
   }
-  out +=
-      "\n\"#\" = not measured in the thesis: \"parameters meet requirements regardless of "
-      "value\".\n";
 
   // Roll mode and spiral.
-  out += "\n## Roll mode and spiral (thesis Ch. IV)\n\n";
-  out +=
-      "| configuration | tau_R from the trace (s) | tau_R eigenvalue (s) | spiral time to double "
-      "(s) | spiral time to half (s) | thesis tau_R (s) |\n";
-  out += "|---|---|---|---|---|---|\n";
-  for (const auto& cfg : cond.configurations) {
-    const auto rm = by_purpose(cfg, ManeuverPurpose::roll_mode);
-    const auto sp = by_purpose(cfg, ManeuverPurpose::spiral);
-    const auto* roll = modal::find_mode(cfg.modes, modal::ModeKind::roll);
-    const ManeuverResult* r0 = rm.empty() ? nullptr : rm.front();
-    const ManeuverResult* s0 = sp.empty() ? nullptr : sp.front();
-    const std::vector<std::string> c{cells.value(r0, id::roll_mode_time_constant),
-                                     cells.value(s0, id::spiral_time_to_double),
-                                     cells.value(s0, id::spiral_time_to_half)};
-    out +=
-        fmt::format("| {} | {} | {} | {} | {} | {} |\n", cfg.name, c[0],
-                    roll && roll->time_constant_s ? num(*roll->time_constant_s) : "-", c[1], c[2],
-                    r0 ? pub(cf, fc.id, cfg.id, r0->spec.id, id::roll_mode_time_constant) : "");
+  {
+    out += "\n## Roll mode and spiral\n\n";
+    Published pub(cf, fc.id);
+    Table t;
+    for (const char* h : {"configuration", "tau_R from the trace (s)", "tau_R eigenvalue (s)",
+                          "spiral time to double (s)", "spiral time to half (s)"}) {
+      t.column(h);
+    }
+    t.column("published tau_R (s)", true);
+    for (const auto& cfg : cond.configurations) {
+      const auto rm = by_purpose(cfg, ManeuverPurpose::roll_mode);
+      const auto sp = by_purpose(cfg, ManeuverPurpose::spiral);
+      const auto* roll = modal::find_mode(cfg.modes, modal::ModeKind::roll);
+      const ManeuverResult* r0 = rm.empty() ? nullptr : rm.front();
+      const ManeuverResult* s0 = sp.empty() ? nullptr : sp.front();
+      std::vector<std::string> row{cfg.name, cells.value(cfg, r0, id::roll_mode_time_constant)};
+      row.push_back(roll && roll->time_constant_s ? num(*roll->time_constant_s) : "-");
+      row.push_back(cells.value(cfg, s0, id::spiral_time_to_double));
+      row.push_back(cells.value(cfg, s0, id::spiral_time_to_half));
+      row.push_back(r0 ? pub.cell(cfg, r0->spec.id, id::roll_mode_time_constant) : "");
+      t.row(std::move(row));
+    }
+    out += t.render() + pub.legend();
   }
 
   // Model cross-checks.
@@ -371,10 +670,10 @@ std::string condition_page(const evaluation::CheckResult& r, const CaseResult& c
         if (!x.note.empty()) note += (note.empty() ? "" : "; ") + x.note;
         out += fmt::format(
             "| {} | {} | {} | {} | {} | {} | {} | {} |\n", markdown_escape(cfg.name), m.spec.id,
-            x.metric,
+            table_cell_escape(x.metric),
             x.reading_status == "measured" ? cross_check_value(x.reading)
-                                           : "_" + x.reading_status + "_",
-            model, x.tolerance,
+                                           : "_" + table_cell_escape(x.reading_status) + "_",
+            model, table_cell_escape(x.tolerance),
             dis ? "**disagree**" : std::string(evaluation::cross_check_outcome_name(x.outcome)),
             markdown_escape(note));
       }
@@ -386,28 +685,11 @@ std::string condition_page(const evaluation::CheckResult& r, const CaseResult& c
   out += fmt::format("\n## Compliance matrix ({}, Level {})\n\n", r.criteria_spec, r.level);
   out +=
       "Cell: verdict, value, comparator, limit, (margin: positive passes by that much). "
-      "Details of each verdict follow.\n\n";
+      "A waived verdict keeps its status and is marked \"(waived)\". Details of each verdict "
+      "follow.\n\n";
   out += requirement_matrix(cond, matrix_cell);
   out += "\n### Verdict details\n\n";
-  out +=
-      "| requirement | configuration | maneuver | verdict | value | limit | margin | Level "
-      "achieved | notes |\n";
-  out += "|---|---|---|---|---|---|---|---|---|\n";
-  for (const auto& cfg : cond.configurations) {
-    for (const auto& v : cfg.verdicts) {
-      std::string notes = v.reason;
-      for (const auto& n : v.notes) notes += (notes.empty() ? "" : "; ") + n;
-      for (auto& ch : notes) {
-        if (ch == '|') ch = '/';
-        if (ch == '\n') ch = ' ';
-      }
-      out += fmt::format("| {} {} | {} | {} | {} | {} {} | {} {} | {} | {} | {} |\n", v.spec,
-                         v.paragraph, cfg.name, v.aggregate ? "**all**" : v.maneuver_id,
-                         status_cell(v), num(v.value), v.unit,
-                         criteria::comparator_symbol(v.comparator), num(v.limit), num(v.margin),
-                         level_text(v), notes);
-    }
-  }
+  out += verdict_details(cond);
   out += cells.footnotes();
   return out;
 }
@@ -419,17 +701,20 @@ std::string index_page(const evaluation::CheckResult& r, const CaseResult& c) {
   out += header(r, c) + "\n";
   out += fmt::format("Class {}. {}\n\n", aircraft_class_name(cf.aircraft_class), cf.description);
   out +=
-      "| flight condition | configuration | gated | pass | fail | indeterminate | not "
-      "applicable |\n|---|---|---|---|---|---|---|\n";
+      "Requirement verdicts per configuration. A waived verdict is counted under \"waived\" only "
+      "(whatever its status) and left out of the result.\n\n";
+  out +=
+      "| flight condition | configuration | gated | result | pass | fail | indeterminate | not "
+      "applicable | waived |\n|---|---|---|---|---|---|---|---|---|\n";
   for (const auto& cond : c.conditions) {
     for (const auto& cfg : cond.configurations) {
-      int counts[4] = {0, 0, 0, 0};
-      for (const auto& v : cfg.verdicts) {
-        if (v.aggregate) ++counts[static_cast<int>(v.status)];
-      }
-      out += fmt::format("| [{}]({}.md) | {} | {} | {} | {} | {} | {} |\n", cond.condition.name,
-                         cond.condition.id, cfg.name, cfg.gated ? "yes" : "no", counts[0],
-                         counts[1], counts[2], counts[3]);
+      const auto n = count_verdicts(cfg);
+      const auto status = configuration_status(n);
+      const std::string result(configuration_status_name(status));
+      out += fmt::format("| [{}]({}.md) | {} | {} | {} | {} | {} | {} | {} | {} |\n",
+                         cond.condition.name, cond.condition.id, cfg.name, cfg.gated ? "yes" : "no",
+                         status == ConfigurationStatus::pass ? result : "**" + result + "**",
+                         n.pass, n.fail, n.indeterminate, n.not_applicable, n.waived);
     }
   }
   out += "\n## Requirements by condition and configuration\n\n";
@@ -465,7 +750,10 @@ void for_each_text(C& c, F&& f) {
   f(cf.path, true);
   f(cf.aircraft_name, false);
   f(cf.description, false);
-  for (auto& p : cf.published) f(p.maneuver, false);
+  for (auto& p : cf.published) {
+    f(p.maneuver, false);
+    f(p.source, false);
+  }
   for (auto& cond : c.conditions) {
     f(cond.condition.name, false);
     for (auto& cfg : cond.configurations) {
@@ -514,6 +802,40 @@ std::string markdown_escape(std::string_view text) {
     }
   }
   return out;
+}
+
+std::string table_cell_escape(std::string_view text) {
+  std::string out;
+  out.reserve(text.size());
+  for (char ch : text) {
+    const auto u = static_cast<unsigned char>(ch);
+    switch (ch) {
+      case '|':
+        out += "\\|";
+        break;
+      case '\\':
+        out += "\\\\";
+        break;
+      case '\t':
+      case '\n':
+      case '\r':
+        out += ' ';
+        break;
+      default:
+        if (u >= 0x20 && u != 0x7F) out += ch;  // other control characters are removed
+    }
+  }
+  // '<' only where it could open HTML or an autolink (a letter, '/', '!' or '?' follows):
+  // "<= 60 deg" stays readable.
+  std::string safe;
+  safe.reserve(out.size());
+  for (std::size_t i = 0; i < out.size(); ++i) {
+    const char next = i + 1 < out.size() ? out[i + 1] : ' ';
+    const bool opens = (next >= 'A' && next <= 'Z') || (next >= 'a' && next <= 'z') ||
+                       next == '/' || next == '!' || next == '?';
+    safe += out[i] == '<' && opens ? std::string("&lt;") : std::string(1, out[i]);
+  }
+  return safe;
 }
 
 MarkdownReport markdown_report(const evaluation::CheckResult& result, const CaseResult& c) {

@@ -224,7 +224,7 @@ TEST_CASE("display names are escaped in the Markdown tables", "[cli][paths]") {
   std::size_t rows = 0;
   while (std::getline(lines, line)) {
     if (line.rfind("| [", 0) != 0) continue;
-    CHECK(std::count(line.begin(), line.end(), '|') == 8);
+    CHECK(std::count(line.begin(), line.end(), '|') == 10);
     ++rows;
   }
   CHECK(rows == 2);

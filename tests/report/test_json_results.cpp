@@ -67,12 +67,15 @@ int validate_with_schema(const json& doc, std::string& output) {
 
 TEST_CASE("results JSON: header, case, condition, configuration", "[report][json]") {
   const auto doc = report::check_result_to_json(sample_check_result());
-  CHECK(doc["schema"] == "fqcheck-results/1");
+  CHECK(doc["schema"] == "fqcheck-results/2");
   CHECK(doc["tool"]["name"] == "fqcheck");
   CHECK(doc["tool"]["version"] == "0.1.0");
   CHECK(doc["criteria"]["file"] == "criteria/mil-f-8785c.toml");
   CHECK(doc["criteria"]["spec"] == "MIL-F-8785C");
   CHECK(doc["level"] == 1);
+  CHECK(doc["parameter_overrides"] == json::array());  // none in the sample
+  CHECK(doc["condition_scope"] == json::array());
+  CHECK(doc["configuration_scope"] == json::array());
   REQUIRE(doc["cases"].size() == 1);
   const auto& c = doc["cases"][0];
   CHECK(c["file"] == "cases/mc135.toml");
@@ -209,17 +212,22 @@ TEST_CASE("results JSON: counts and gated result", "[report][json]") {
   SECTION("a gated failure fails the run") {
     const auto doc = report::check_result_to_json(sample_check_result());
     const auto& sas = sas_of(doc);
-    CHECK(
-        sas["counts"] ==
-        json(
-            {{"pass", 2}, {"fail", 1}, {"indeterminate", 1}, {"not_applicable", 1}, {"total", 5}}));
+    CHECK(sas["counts"] == json({{"pass", 2},
+                                 {"fail", 1},
+                                 {"indeterminate", 1},
+                                 {"not_applicable", 1},
+                                 {"waived", 0},
+                                 {"total", 5}}));
     const auto& s = doc["summary"];
     CHECK(s["gated_pass"] == false);
     CHECK(s["result"] == "fail");
-    CHECK(
-        s["counts"] ==
-        json(
-            {{"pass", 2}, {"fail", 2}, {"indeterminate", 1}, {"not_applicable", 1}, {"total", 6}}));
+    CHECK(s["counts"] == json({{"pass", 2},
+                               {"fail", 2},
+                               {"indeterminate", 1},
+                               {"not_applicable", 1},
+                               {"waived", 0},
+                               {"total", 6}}));
+    CHECK(s["configurations"][0]["result"] == "fail");
     CHECK(s["gated_counts"] == sas["counts"]);
     REQUIRE(s["configurations"].size() == 2);
     CHECK(s["configurations"][1]["configuration"] == "basic");
@@ -249,7 +257,91 @@ TEST_CASE("results JSON: counts and gated result", "[report][json]") {
     const auto doc = report::check_result_to_json(r);
     CHECK(doc["summary"]["result"] == "fail");
     CHECK(doc["summary"]["gated_counts"]["indeterminate"] == 1);
+    // the configuration says why: nothing failed, something is indeterminate
+    CHECK(doc["summary"]["configurations"][0]["result"] == "indeterminate");
   }
+  SECTION("pass and not applicable only: the configuration passes") {
+    auto r = sample_check_result();
+    auto& verdicts = r.cases[0].conditions[0].configurations[0].verdicts;
+    std::erase_if(verdicts, [](const criteria::Verdict& v) {
+      return v.status == criteria::VerdictStatus::fail ||
+             v.status == criteria::VerdictStatus::indeterminate;
+    });
+    const auto doc = report::check_result_to_json(r);
+    CHECK(doc["summary"]["configurations"][0]["result"] == "pass");
+    CHECK(doc["summary"]["configurations"][0]["counts"]["not_applicable"] == 1);
+  }
+}
+
+TEST_CASE("results JSON: waived verdicts counted apart and left out of the result",
+          "[report][json][schema]") {
+  auto r = sample_check_result();
+  auto& sas = r.cases[0].conditions[0].configurations[0];
+  Waiver w;
+  w.requirement = "3.3.4";
+  w.reason = "roll performance waived for the SAS study";
+  w.reference = "Deviation DR-0042";
+  for (auto& v : sas.verdicts) {
+    if (v.requirement_id == "8785C-3.3.4") v.waiver = w;  // the per-maneuver verdict too
+  }
+  auto doc = report::check_result_to_json(r);
+  const auto& cfg = sas_of(doc);
+  // the fail is counted under "waived" only: the configuration is no longer "fail"
+  CHECK(cfg["counts"] == json({{"pass", 2},
+                               {"fail", 0},
+                               {"indeterminate", 1},
+                               {"not_applicable", 1},
+                               {"waived", 1},
+                               {"total", 5}}));
+  CHECK(doc["summary"]["configurations"][0]["result"] == "indeterminate");
+  CHECK(doc["summary"]["counts"]["waived"] == 1);
+  CHECK(doc["summary"]["counts"]["total"] == 6);
+  const auto& v = aggregate_of(cfg, "8785C-3.3.4");
+  CHECK(v["status"] == "fail");  // a waived fail is still a fail
+  CHECK(v["waiver"] == json({{"requirement", "3.3.4"},
+                             {"configuration", nullptr},
+                             {"condition", nullptr},
+                             {"reason", "roll performance waived for the SAS study"},
+                             {"reference", "Deviation DR-0042"}}));
+  CHECK(aggregate_of(cfg, "8785C-3.3.1.1")["waiver"].is_null());
+  std::string out;
+  int rc = validate_with_schema(doc, out);
+  INFO(out);
+  CHECK(rc == 0);
+
+  SECTION("waiving the indeterminate one too leaves a pass") {
+    for (auto& v : sas.verdicts) {
+      if (v.requirement_id == "8785C-3.3.2.2") {
+        v.waiver = w;
+        v.waiver->configuration = "sas";
+        v.waiver->condition = "cruise1";
+      }
+    }
+    doc = report::check_result_to_json(r);
+    CHECK(doc["summary"]["configurations"][0]["result"] == "pass");
+    CHECK(sas_of(doc)["counts"]["waived"] == 2);
+    CHECK(aggregate_of(sas_of(doc), "8785C-3.3.2.2")["waiver"]["configuration"] == "sas");
+    rc = validate_with_schema(doc, out);
+    INFO(out);
+    CHECK(rc == 0);
+  }
+}
+
+TEST_CASE("results JSON: parameter overrides and scopes at the top level",
+          "[report][json][schema]") {
+  auto r = sample_check_result();
+  r.parameter_overrides = {{"K_F", 0.3}, {"K_A", 125.0}};
+  r.condition_scope = {"cruise1"};
+  r.configuration_scope = {"sas", "basic"};
+  const auto doc = report::check_result_to_json(r);
+  CHECK(doc["parameter_overrides"] ==
+        json({{{"name", "K_A"}, {"value", 125.0}}, {{"name", "K_F"}, {"value", 0.3}}}));
+  CHECK(doc["condition_scope"] == json({"cruise1"}));
+  CHECK(doc["configuration_scope"] == json({"sas", "basic"}));
+  std::string out;
+  const int rc = validate_with_schema(doc, out);
+  INFO(out);
+  CHECK(rc == 0);
 }
 
 TEST_CASE("results JSON text: no inf/NaN literals, invalid UTF-8 replaced", "[report][json]") {
@@ -261,7 +353,7 @@ TEST_CASE("results JSON text: no inf/NaN literals, invalid UTF-8 replaced", "[re
   CHECK(text.find("Infinity") == std::string::npos);
   const auto back = json::parse(text);
   CHECK(back["cases"][0]["aircraft"] == "bad \xEF\xBF\xBD byte");
-  CHECK(back["schema"] == "fqcheck-results/1");
+  CHECK(back["schema"] == "fqcheck-results/2");
 }
 
 TEST_CASE("results JSON validates against docs/results-schema.json", "[report][json][schema]") {
@@ -284,7 +376,7 @@ TEST_CASE("broken results documents fail the schema", "[report][json][schema]") 
     std::function<void(json&)> apply;
   };
   const std::vector<Breakage> breakages = {
-      {"wrong schema id", [](json& d) { d["schema"] = "fqcheck-results/2"; }},
+      {"old schema id", [](json& d) { d["schema"] = "fqcheck-results/1"; }},
       {"missing summary", [](json& d) { d.erase("summary"); }},
       {"number as text", [](json& d) { sas_mut(d)["verdicts"][0]["value"] = "0.31"; }},
       {"non-finite null without its text",
@@ -305,6 +397,23 @@ TEST_CASE("broken results documents fail the schema", "[report][json][schema]") 
          cfg["verdicts"][1]["maneuver_id"] = "rudder_doublet_5";
        }},
       {"negative count", [](json& d) { d["summary"]["counts"]["pass"] = -1; }},
+      {"counts without waived", [](json& d) { d["summary"]["counts"].erase("waived"); }},
+      {"unknown configuration result",
+       [](json& d) { d["summary"]["configurations"][0]["result"] = "waived"; }},
+      {"verdict without its waiver field",
+       [](json& d) { sas_mut(d)["verdicts"][0].erase("waiver"); }},
+      {"waiver without reference",
+       [](json& d) {
+         sas_mut(d)["verdicts"][0]["waiver"] = {{"requirement", "3.3.1.1"},
+                                                {"configuration", nullptr},
+                                                {"condition", nullptr},
+                                                {"reason", "r"}};
+       }},
+      {"override value as text",
+       [](json& d) {
+         d["parameter_overrides"] = {{{"name", "K_A"}, {"value", "125"}}};
+       }},
+      {"missing scope", [](json& d) { d.erase("condition_scope"); }},
   };
   const auto good = report::check_result_to_json(sample_check_result());
   for (const auto& b : breakages) {

@@ -36,16 +36,22 @@
 //     decrease is an error at that field.
 //
 // Writer
-//   write_trace_csv writes `# fqcheck trace v1`, one `# key = value` comment line per
-//   metadata entry (newlines and backslashes escaped), then `time_s,<name>_<token>,...`
-//   (a unit without a token is written in brackets, `name [ft]`; a dimensionless "" channel
-//   as the bare name) and one row per sample with the shortest round-trip representation
-//   (std::to_chars); NaN is written as "NaN". read_trace_csv restores the same Trace exactly
-//   (values, names, units, metadata).
+//   write_trace_csv writes, with CsvWriteOptions::metadata_comments (the default), `# fqcheck
+//   trace v1` and one `# key = value` comment line per metadata entry (newlines and
+//   backslashes escaped) before the header; without it a plain CSV whose first line is the
+//   header (what pandas.read_csv, numpy.genfromtxt(names=True), csv.DictReader and
+//   spreadsheets expect; `fqcheck simulate` writes this and puts the metadata in a JSON
+//   sidecar, report/trace_output.hpp). Then `time_s,<name>_<token>,...` (units in the names:
+//   a unit without a token in brackets, `name [ft]`; a dimensionless "" channel as the bare
+//   name) and one row per sample with the shortest round-trip representation
+//   (std::to_chars); NaN is written as "NaN". Output goes to the stream in chunks of about
+//   1 MiB (the text is never built whole). read_trace_csv restores the same Trace exactly
+//   (values, names, units; the metadata when it was written as comments).
 #include <cstddef>
 #include <filesystem>
 #include <iosfwd>
 #include <limits>
+#include <map>
 #include <optional>
 #include <string>
 #include <string_view>
@@ -101,8 +107,22 @@ Trace table_to_trace(CsvTable table);
 Trace read_trace_csv(std::istream& in, const CsvReadOptions& options = {});
 Trace read_trace_csv_file(const std::filesystem::path& path, CsvReadOptions options = {});
 
-// Throws std::invalid_argument on an infinite value (NaN is written as "NaN").
-void write_trace_csv(const Trace& trace, std::ostream& out);
+struct CsvWriteOptions {
+  // true: the metadata as `#` comment lines before the header (read back by read_trace_csv);
+  // false: a plain CSV, header first (the metadata is the caller's to keep elsewhere).
+  bool metadata_comments = true;
+  // Entries written as if they were in the trace's metadata (same key: this value), so that a
+  // caller can add provenance without copying the trace.
+  std::map<std::string, std::string> extra_metadata;
+};
+
+// Throws std::invalid_argument on an infinite value (NaN is written as "NaN"); rows before it
+// may already be in `out`. Stops early when `out` fails (check the stream afterwards).
+void write_trace_csv(const Trace& trace, std::ostream& out, const CsvWriteOptions& options = {});
+
+// The header fields write_trace_csv writes, as a CSV parser returns them (unquoted): "time_s",
+// then one per channel in order ("beta_deg", "length_s [ft]", "count").
+std::vector<std::string> trace_csv_headers(const Trace& trace);
 
 // "deg_s" -> "deg/s", "pct" -> "%"; nullopt when not a suffix token.
 std::optional<std::string> unit_from_suffix_token(std::string_view token);

@@ -1,10 +1,12 @@
 #pragma once
 // Machine-readable results of `fqcheck check` / `fqcheck analyze`: one JSON document, schema
-// id "fqcheck-results/1" (described by docs/results-schema.json, every field explained in
-// docs/results-format.md).
+// id "fqcheck-results/2" (described by docs/results-schema.json, every field explained in
+// docs/results-format.md). /2 added the run's parameter overrides and scopes, waivers and the
+// three-valued configuration result.
 //
-// Layout: tool, criteria, level, cases[] > conditions[] > configurations[] > maneuvers[]
-// (with every measurement and its provenance) and verdicts[], then a summary.
+// Layout: tool, criteria, level, parameter_overrides, condition_scope, configuration_scope,
+// cases[] > conditions[] > configurations[] > maneuvers[] (with every measurement and its
+// provenance) and verdicts[], then a summary.
 //
 // Choices (documented in docs/results-format.md):
 //  * Arrays keep the order of the CheckResult (file / plan order); objects carry their "id".
@@ -20,9 +22,13 @@
 //    analysis) is written once in the configuration's "configuration_measurements" with
 //    id "configuration/<metric>".
 //  * Summary counts are of requirement (aggregate) verdicts only: one per requirement and
-//    configuration. Per-maneuver verdicts are in "verdicts" with "aggregate": false.
-//  * gated_pass: every aggregate verdict of every gated configuration is pass or
-//    not_applicable (CheckResult::gated_pass); "result" is "pass" / "fail" accordingly.
+//    configuration (report/verdict_counts.hpp). Per-maneuver verdicts are in "verdicts" with
+//    "aggregate": false. A waived verdict (its "waiver" object set) is counted in "waived"
+//    only, never in its status's count, and left out of its configuration's "result":
+//    "fail" when a verdict failed, else "indeterminate" when one is, else "pass".
+//  * gated_pass: CheckResult::gated_pass (every aggregate verdict of every gated
+//    configuration is pass or not_applicable); "result" is "pass" / "fail" accordingly.
+//  * parameter_overrides: the run's --set values as [{name, value}] in name order.
 #include <nlohmann/json.hpp>
 #include <string>
 
@@ -30,7 +36,7 @@
 
 namespace fqcheck::report {
 
-inline constexpr const char* kResultsSchemaId = "fqcheck-results/1";
+inline constexpr const char* kResultsSchemaId = "fqcheck-results/2";
 
 nlohmann::json check_result_to_json(const evaluation::CheckResult& result);
 
