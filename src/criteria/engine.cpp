@@ -392,8 +392,7 @@ class Evaluator {
           fmt::format("{}: {} {} for every {}", curve_text, below ? "minimum" : "maximum",
                       num(out.limit), r.phase_metric);
       notes_.push_back(fmt::format(
-          "measurement of {} not necessary: {} = {} {} the curve {} {}, so it {} for every {} "
-          "(thesis '#')",
+          "measurement of {} not necessary: {} = {} {} the curve {} {}, so it {} for every {}",
           r.phase_metric, out.metric, num(y), below ? "<=" : ">", below ? "minimum" : "maximum",
           num(out.limit), below ? "passes" : "fails", r.phase_metric));
       if (!band && uy > 0 && std::abs(y - out.limit) <= uy) {
@@ -544,7 +543,7 @@ Verdict grade_one(const Criteria& crit, const Requirement& q, const GradingConte
     if (!m.ok()) {
       v.notes.push_back(
           fmt::format("applicability not established ({} indeterminate: {}); "
-                      "graded as applicable, as the thesis did",
+                      "graded as applicable (the conservative reading; the thesis also did so)",
                       a.metric, m.reason));
     } else {
       v.notes.push_back(fmt::format("applicable: bank change {} deg <= {} deg ({})", num(m.value),
