@@ -4,7 +4,9 @@
 
 #include "fqcheck/cli/commands.hpp"
 #include "fqcheck/cli/outputs.hpp"
+#include "fqcheck/evaluation/check_case.hpp"
 #include "fqcheck/io/case_file.hpp"
+#include "fqcheck/modal/modal_analysis.hpp"
 #include "fqcheck/report/trace_output.hpp"
 #include "fqcheck/sim/simulate.hpp"
 
@@ -38,6 +40,13 @@ int run_simulate(const SimulateArgs& a) {
     if (x.id == a.maneuver) m = x;
   }
   if (!m) m = parse_maneuver_spec(a.maneuver);
+  // A plan entry sized to the airplane (travel, tau_R, T_d) is resolved as check resolves it;
+  // a spiral record is extended to two spiral time constants.
+  if (m->sized_to_airplane() || m->purpose == ManeuverPurpose::spiral) {
+    const auto modes = modal::analyze_modes(sys.linear());
+    m = evaluation::record_for_modes(
+        evaluation::size_for_airplane(*m, modes, c, a.condition, a.configuration), modes);
+  }
   if (!(a.sample_rate_hz > 0.0) || !std::isfinite(a.sample_rate_hz)) {
     throw InputError(
         {"", 0, 0, "--rate"},

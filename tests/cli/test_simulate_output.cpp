@@ -244,3 +244,35 @@ TEST_CASE("simulate streams the CSV: peak memory stays below the size of the tex
   CHECK(peak_bytes < 1.6 * text_bytes);
   fs::remove_all(dir);
 }
+
+TEST_CASE("simulate flies a case's plan entry sized to the airplane as check does",
+          "[cli][simulate]") {
+  // cases/navion.toml's aileron_pulse_2: 2 deg for 3 roll-mode time constants. The Navion's
+  // published 1/T_R = 8.435 1/s (Teper Tables X-G/X-H): the pulse ends at 3 / 8.435 = 0.356 s
+  // (fqcheck's roll root is within 0.1 % of it).
+  const auto dir = own_temp_dir("simulate-sized");
+  const auto csv = dir / "pulse.csv";
+  const auto r = run_fqcheck(
+      "simulate cases/navion.toml --condition cruise --config basic --maneuver aileron_pulse_2 "
+      "--csv " + q(csv));
+  INFO(r.out);
+  REQUIRE(r.status == 0);
+  const auto trace = fqcheck::io::read_trace_csv_file(csv);
+  const auto& t = trace.time();
+  const auto& da = trace.values("delta_a");
+  const double end = 3.0 / 8.435;
+  std::size_t on = 0, off = 0;
+  for (std::size_t i = 0; i < t.size(); ++i) {
+    if (t[i] > 0.005 && t[i] < end * 0.99) {
+      CHECK(da[i] == Approx(2.0));
+      ++on;
+    }
+    if (t[i] > end * 1.01) {
+      CHECK(da[i] == Approx(0.0).margin(1e-12));
+      ++off;
+    }
+  }
+  CHECK(on > 20);
+  CHECK(off > 100);
+  fs::remove_all(dir);
+}
