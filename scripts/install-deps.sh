@@ -4,8 +4,22 @@
 set -euo pipefail
 packages=(cmake ninja-build g++ libeigen3-dev libboost-dev libfmt-dev catch2
           libtomlplusplus-dev libcli11-dev nlohmann-json3-dev
-          python3 python3-jsonschema libxml2-utils)
-if [ "${FQCHECK_FUZZ_DEPS:-0}" = 1 ]; then packages+=(clang libclang-rt-14-dev); fi
+          python3 python3-jsonschema python3-numpy python3-pandas libxml2-utils
+          pkgconf)  # scripts/consumer-test.sh checks fqcheck.pc
+# Fuzzing and scripts/ubsan.sh: clang and the compiler-rt of the same version (libFuzzer,
+# sanitizer runtimes). With a clang++ on PATH, its major version picks libclang-rt-N-dev;
+# without one, Debian's default clang and the libclang-rt-dev that goes with it.
+if [ "${FQCHECK_FUZZ_DEPS:-0}" = 1 ]; then
+  clang_major=""
+  if command -v clang++ > /dev/null; then
+    clang_major="$(clang++ --version | sed -n 's/.*clang version \([0-9][0-9]*\)\..*/\1/p' | head -n1)"
+  fi
+  if [ -n "$clang_major" ]; then
+    packages+=("libclang-rt-$clang_major-dev")
+  else
+    packages+=(clang libclang-rt-dev)
+  fi
+fi
 missing=()
 for p in "${packages[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")

@@ -1,5 +1,6 @@
 #!/usr/bin/env bash
-# Quick start, first command: install the dependencies, build fqcheck and run the main job,
+# Quick start, first command: install the dependencies, build the fqcheck program (only that:
+# the test programs are built by scripts/test.sh) and run the main job,
 # the MC-135 compliance check against MIL-F-8785A as applied in the thesis. It writes the
 # Markdown reports to reports/mc135/ and JSON / JUnit results to build/results/.
 # The check's own verdicts (some MC-135 configurations fail requirements: exit status 1 of
@@ -7,8 +8,10 @@
 set -euo pipefail
 cd "$(dirname "$0")/.."
 ./scripts/install-deps.sh
+# Configured with the tests (scripts/test.sh reuses this build directory and builds the rest),
+# but only the program the main job runs is built here.
 cmake -S . -B build -G Ninja -DCMAKE_BUILD_TYPE=Release > /dev/null
-cmake --build build -j"$(nproc)"
+cmake --build build --target fqcheck -j"$(nproc)"
 status=0
 ./build/fqcheck check cases/mc135.toml --criteria criteria/mil-f-8785a.toml --out reports \
   --json build/results/mc135.json --junit build/results/mc135-junit.xml || status=$?

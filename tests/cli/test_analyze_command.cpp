@@ -8,7 +8,7 @@
 using namespace fqcheck::testing;
 namespace fs = std::filesystem;
 
-TEST_CASE("every malformed CSV in tests/data/bad: exit 2, file:line:column named", "[cli][bad]") {
+TEST_CASE("every malformed CSV in tests/data/bad: exit 2 - file:line:column named", "[cli][bad]") {
   std::size_t n = 0;
   const std::regex located(R"(\.csv:\d+(:\d+)?: )");
   for (const auto& e : fs::directory_iterator(fs::path(FQCHECK_TEST_DATA_DIR) / "bad")) {
@@ -69,7 +69,7 @@ TEST_CASE("a simulated doublet and step round-trip through simulate and analyze"
   CHECK_THAT(bad_level.out, Catch::Contains("Level 9"));
 }
 
-TEST_CASE("a 6-row CSV whose last stamp is 1e12 s: exit 2, the file named, nothing allocated",
+TEST_CASE("a 6-row CSV whose last stamp is 1e12 s: exit 2 - the file named - nothing allocated",
           "[cli][bad]") {
   // The resampling grid would be 1e14 samples (it used to end in std::bad_alloc).
   const auto dir = fresh_temp_dir("analyze-absurd-time");

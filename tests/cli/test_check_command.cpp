@@ -55,7 +55,7 @@ TEST_CASE("the basic airframe fails the Dutch-roll requirement in all three cond
   CHECK(seen == 3);
 }
 
-TEST_CASE("every verdict is consistent with its value, comparator and limit", "[cli][mc135]") {
+TEST_CASE("every verdict is consistent with its value - comparator and limit", "[cli][mc135]") {
   const auto dir = fresh_temp_dir("check-consistency");
   const auto json_path = dir / "r.json";
   for (const char* crit : {"criteria/mil-f-8785a.toml", "criteria/mil-f-8785c.toml"}) {
@@ -119,7 +119,7 @@ TEST_CASE("MIL-F-8785C grading reports Levels", "[cli][mc135]") {
   CHECK(with_level > 20);
 }
 
-TEST_CASE("gate ids are checked; gated failures set exit 1", "[cli]") {
+TEST_CASE("gate ids are checked - gated failures set exit 1", "[cli]") {
   // The cruise SAS has an indeterminate p_osc/p_av and (Cruise 2) a failing Dutch roll, so
   // gating the SAS alone still exits 1 (tests/evaluation/test_check_case.cpp shows a gate that
   // passes); an unknown gate is a usage error.

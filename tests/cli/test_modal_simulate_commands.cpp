@@ -39,7 +39,7 @@ TEST_CASE("simulate writes a CSV that the trace reader reads back", "[cli]") {
   CHECK(trace.channel("beta").unit == "deg");
 }
 
-TEST_CASE("usage and input errors exit 2; --help exits 0", "[cli]") {
+TEST_CASE("usage and input errors exit 2 - --help exits 0", "[cli]") {
   CHECK(run_fqcheck("--help").status == 0);
   CHECK(run_fqcheck("modal --help").status == 0);
   CHECK(run_fqcheck("").status == 2);

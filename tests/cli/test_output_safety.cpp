@@ -69,7 +69,7 @@ std::string q(const fs::path& p) {
 
 }  // namespace
 
-TEST_CASE("hostile ids are refused with exit 2, a located message, and nothing written",
+TEST_CASE("hostile ids are refused with exit 2 - a located message - and nothing written",
           "[cli][paths]") {
   const auto root = fresh_temp_dir("hostile-ids");
   const auto out = root / "out" / "reports";
@@ -117,7 +117,7 @@ TEST_CASE("two cases whose report folders collide are refused before anything is
   CHECK(snapshot(root) == before);
 }
 
-TEST_CASE("links, FIFOs and directories at output paths are refused and left alone",
+TEST_CASE("links - FIFOs and directories at output paths are refused and left alone",
           "[cli][paths]") {
   const auto root = fresh_temp_dir("special-targets");
   const auto case_file = root / "x.toml";
@@ -164,7 +164,7 @@ TEST_CASE("links, FIFOs and directories at output paths are refused and left alo
   CHECK(fs::is_empty(root / "elsewhere"));
 }
 
-TEST_CASE("a report set is replaced as a whole, and leftovers of killed runs are cleaned",
+TEST_CASE("a report set is replaced as a whole - and leftovers of killed runs are cleaned",
           "[cli][paths]") {
   const auto root = fresh_temp_dir("publish-set");
   const auto case_file = root / "x.toml";

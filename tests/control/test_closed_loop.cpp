@@ -56,7 +56,7 @@ TEST_CASE("a direct-feedthrough cycle is rejected as an algebraic loop", "[contr
   CHECK_THROWS_WITH(close_loop(toy_airframe(), d), Catch::Contains("algebraic loop"));
 }
 
-TEST_CASE("a dynamic block breaks the loop; unknown signals are named", "[control]") {
+TEST_CASE("a dynamic block breaks the loop - unknown signals are named", "[control]") {
   BlockDiagram d;
   Block lag;
   lag.id = "lag";

@@ -43,7 +43,7 @@ TEST_CASE("named blocks have their documented gains", "[control]") {
   CHECK(servo.evaluate(0.0).real() == Approx(1.084).epsilon(1e-3));
 }
 
-TEST_CASE("complex roots must be paired; improper transfer functions are rejected", "[control]") {
+TEST_CASE("complex roots must be paired - improper transfer functions are rejected", "[control]") {
   CHECK_THROWS_AS(polynomial_from_roots({{-1.0, 2.0}}), std::invalid_argument);
   CHECK(polynomial_from_roots({{-1.0, 2.0}, {-1.0, -2.0}}) == std::vector<double>{1.0, 2.0, 5.0});
   CHECK_THROWS_AS(realize({{1.0, 0.0, 0.0}, {1.0, 1.0}}), std::invalid_argument);

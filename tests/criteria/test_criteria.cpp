@@ -27,7 +27,7 @@ TEST_CASE("criteria: names round-trip", "[criteria]") {
   CHECK_FALSE(is_flight_phase_code("XX"));
 }
 
-TEST_CASE("criteria: comparators at, above and below the limit", "[criteria]") {
+TEST_CASE("criteria: comparators at - above and below the limit", "[criteria]") {
   struct Row {
     const char* symbol;
     double value, limit;

@@ -64,7 +64,7 @@ TEST_CASE("curve: non-periodic curves have no value outside their domain", "[cur
   CHECK(std::isnan(curve_value(c, std::nan(""))));
 }
 
-TEST_CASE("curve: minimum, maximum and range over an interval", "[curve]") {
+TEST_CASE("curve: minimum - maximum and range over an interval", "[curve]") {
   const auto c = fig4_middle();
   CHECK(curve_minimum(c) == 0.10);
   CHECK(curve_maximum(c) == 0.60);
@@ -82,7 +82,7 @@ TEST_CASE("curve: minimum, maximum and range over an interval", "[curve]") {
   CHECK(r.maximum == 0.60);
 }
 
-TEST_CASE("curve: reading-uncertainty band (+-3 deg, +-0.01)", "[curve]") {
+TEST_CASE("curve: reading-uncertainty band (+-3 deg - +-0.01)", "[curve]") {
   const auto c = fig4_middle();
   // at the corner -120: over [-123, -117] the curve spans .1 .. .1 + 3/80*.5 = .11875
   CHECK(within_uncertainty_band(c, -120, 0.125));

@@ -205,7 +205,7 @@ TEST_CASE("engine/thesis: Power Approach small steps", "[engine][thesis]") {
   }
 }
 
-TEST_CASE("engine/thesis: Dutch roll (Tables V, VIII, XII)", "[engine][thesis]") {
+TEST_CASE("engine/thesis: Dutch roll (Tables V - VIII - XII)", "[engine][thesis]") {
   const auto c = only(crit_a(), {"8785A-3.3.1.1"});
   struct Row {
     const char* what;
@@ -256,7 +256,7 @@ TEST_CASE("engine/thesis: Dutch roll (Tables V, VIII, XII)", "[engine][thesis]")
   CHECK(v.checks[2].passed);  // .23 >= .19 (table minimum)
 }
 
-TEST_CASE("engine/thesis: large steps (Tables VI, XIII)", "[engine][thesis]") {
+TEST_CASE("engine/thesis: large steps (Tables VI - XIII)", "[engine][thesis]") {
   const auto c = only(crit_a(), {"8785A-3.3.2.2", "8785A-3.3.2.4"});
   struct Row {
     const char* what;
@@ -454,7 +454,7 @@ TEST_CASE("engine/8785C: omega^2 |phi/beta| > 20 raises the minimum zeta omega",
   }
 }
 
-TEST_CASE("engine/8785C: Table VI rows by Class, Category and flight phase", "[engine]") {
+TEST_CASE("engine/8785C: Table VI rows by Class - Category and flight phase", "[engine]") {
   const auto c = only(crit_c(), {"8785C-3.3.1.1"});
   struct Row {
     AircraftClass cls;
@@ -719,7 +719,7 @@ TEST_CASE("engine: small-input applicability and not_applicable", "[engine]") {
   }
 }
 
-TEST_CASE("engine/8785C: k uses the roll performance of the Class, Category, Level", "[engine]") {
+TEST_CASE("engine/8785C: k uses the roll performance of the Class - Category - Level", "[engine]") {
   const auto c = only(crit_c(), {"8785C-3.3.2.4"});
   SECTION("Class III Category B speed M: 30 deg in 2.0 s (L1), 3.3 s (L2)") {
     auto ctx = ctx_c(AircraftClass::III, Category::B);
@@ -839,7 +839,7 @@ TEST_CASE("engine: curve reading band policy (criteria.md B.8)", "[engine]") {
   }
 }
 
-TEST_CASE("engine/8785C: Figure 6, Delta beta / k by Category", "[engine]") {
+TEST_CASE("engine/8785C: Figure 6 - Delta beta / k by Category", "[engine]") {
   const auto c = only(crit_c(), {"8785C-3.3.2.4.1"});
   struct Row {
     Category cat;
@@ -875,7 +875,7 @@ TEST_CASE("engine/8785C: Figure 6, Delta beta / k by Category", "[engine]") {
   }
 }
 
-TEST_CASE("engine: aggregates, missing maneuvers and not-graded requirements", "[engine]") {
+TEST_CASE("engine: aggregates - missing maneuvers and not-graded requirements", "[engine]") {
   const auto& c = crit_c();
   const auto ctx = ctx_c(AircraftClass::III, Category::B);
   FakeSource s6, s4, s2;
@@ -916,7 +916,7 @@ TEST_CASE("engine: aggregates, missing maneuvers and not-graded requirements", "
 }
 
 TEST_CASE(
-    "engine: basis = modes grades once on the model; 3.3.1.4 not applicable without "
+    "engine: basis = modes grades once on the model - 3.3.1.4 not applicable without "
     "a coupled roll-spiral mode",
     "[engine]") {
   const auto& c = crit_c();

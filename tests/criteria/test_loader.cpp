@@ -133,7 +133,7 @@ TEST_CASE("loader: MIL-F-8785A as applied in the thesis", "[loader]") {
   CHECK(c.test_plan.size() == 9);
 }
 
-TEST_CASE("loader: MIL-F-8785C tables by Level, Class and Category", "[loader]") {
+TEST_CASE("loader: MIL-F-8785C tables by Level - Class and Category", "[loader]") {
   const auto c = load_criteria(shipped("mil-f-8785c.toml"));
   CHECK(c.levels == std::vector<int>{1, 2, 3});
   REQUIRE(c.requirements.size() == 9);

@@ -242,7 +242,7 @@ duration_s = 40.0
   }
 }
 
-TEST_CASE("a waiver keeps the status, is counted apart and leaves the gate",
+TEST_CASE("a waiver keeps the status - is counted apart and leaves the gate",
           "[evaluation][waiver]") {
   // The MC-135 basic airframe in Power Approach fails 8785A 3.3.1.1 (thesis Table V: zeta_d
   // 0.0417 < 0.08); waive every failing or indeterminate requirement of it and gate on it.

@@ -9,7 +9,7 @@
 using namespace fqcheck;
 using fqcheck::testing::source_path;
 
-TEST_CASE("gating: the Power Approach SAS passes MIL-F-8785A alone, not with the basic airframe",
+TEST_CASE("gating: the Power Approach SAS passes MIL-F-8785A alone - not with the basic airframe",
           "[evaluation]") {
   auto c = load_case(source_path("cases/mc135.toml"));
   const auto cr = criteria::load_criteria(source_path("criteria/mil-f-8785a.toml"));

@@ -78,7 +78,7 @@ TEST_CASE("conditioning: jittered sampling resampled to the median dt", "[flight
   CHECK_FALSE(condition_trace(uniform, o).report.resampled);
 }
 
-TEST_CASE("conditioning: gaps are found, reported and never interpolated", "[flighttest][cond]") {
+TEST_CASE("conditioning: gaps are found - reported and never interpolated", "[flighttest][cond]") {
   std::vector<double> t;
   for (int i = 0; i <= 1000; ++i) {
     if (i > 400 && i < 450) continue;  // 0.5-s hole after t = 4.00 s
@@ -188,7 +188,7 @@ TEST_CASE("conditioning: forward-backward Butterworth is zero phase", "[flightte
   for (double v : c) CHECK(v == Approx(3.25).epsilon(1e-12));
 }
 
-TEST_CASE("conditioning: Hampel filter removes spikes, keeps steps", "[flighttest][cond]") {
+TEST_CASE("conditioning: Hampel filter removes spikes - keeps steps", "[flighttest][cond]") {
   const double dt = 0.01;
   const auto t = uniform_time(dt, 2000);
   std::vector<double> clean(t.size());

@@ -97,7 +97,7 @@ Trace multi_maneuver_record() {
 
 }  // namespace
 
-TEST_CASE("segmentation: a multi-maneuver record through CSV, conditioning, segmentation",
+TEST_CASE("segmentation: a multi-maneuver record through CSV - conditioning - segmentation",
           "[flighttest][seg]") {
   const auto path = std::filesystem::temp_directory_path() / "fqcheck_flighttest_multi.csv";
   {
@@ -166,7 +166,7 @@ Trace controls_only(const std::vector<std::pair<double, double>>& aileron, doubl
 }
 }  // namespace
 
-TEST_CASE("segmentation: kinds and 8785C time origins, table-driven", "[flighttest][seg]") {
+TEST_CASE("segmentation: kinds and 8785C time origins - table-driven", "[flighttest][seg]") {
   struct Row {
     std::string label;
     std::vector<std::pair<double, double>> aileron;
@@ -204,7 +204,7 @@ TEST_CASE("segmentation: kinds and 8785C time origins, table-driven", "[flightte
   }
 }
 
-TEST_CASE("segmentation: gaps, quiet records and bad data", "[flighttest][seg]") {
+TEST_CASE("segmentation: gaps - quiet records and bad data", "[flighttest][seg]") {
   // A gap inside the window makes the maneuver unusable.
   const auto trace = controls_only({{3.0, 0}, {3.2, 5}, {5.0, 5}, {5.2, 0}}, 20.0);
   SegmentationOptions o;

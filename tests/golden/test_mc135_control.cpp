@@ -28,7 +28,7 @@ double nearest_relative(const std::vector<std::complex<double>>& roots,
 }
 }  // namespace
 
-TEST_CASE("YD closed loop, Cruise 1, K_F = .219: the roots of eq 2-22 within 2 %",
+TEST_CASE("YD closed loop - Cruise 1 - K_F = .219: the roots of eq 2-22 within 2 %",
           "[golden][control]") {
   const auto c = load_case(source_path("cases/mc135.toml"));
   const auto roots = closed_loop_roots(c, "cruise1", "yd");

@@ -46,7 +46,7 @@ TEST_CASE("odeint agrees with the exact zero-order-hold solution to 1e-6 of each
   CHECK(compared >= 60);
 }
 
-TEST_CASE("the limiter clips exactly, reports its intervals and does not chatter", "[sim]") {
+TEST_CASE("the limiter clips exactly - reports its intervals and does not chatter", "[sim]") {
   const auto c = load_case(source_path("cases/mc135.toml"));
   // Power Approach yaw damper with a 1-deg limit: the 5-deg doublet drives it into the limit.
   const auto sys = build_system(c, "power_approach", "yd", {{"rudder_limit_deg", 1.0}});

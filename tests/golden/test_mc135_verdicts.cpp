@@ -96,7 +96,7 @@ TEST_CASE("MC-135 8785A: Cruise 2 SAS Dutch roll reads between its two modes and
   CHECK(found);
 }
 
-TEST_CASE("MC-135 basic airframes: Dutch roll within 0.5 % of the eigenvalues, cross-checks agree",
+TEST_CASE("MC-135 basic airframes: Dutch roll within 0.5 % of the eigenvalues - cross-checks agree",
           "[golden][verdicts]") {
   const auto& r = mc135("criteria/mil-f-8785a.toml");
   for (const char* cond : {"cruise1", "cruise2", "power_approach"}) {
@@ -117,7 +117,7 @@ TEST_CASE("MC-135 basic airframes: Dutch roll within 0.5 % of the eigenvalues, c
   }
 }
 
-TEST_CASE("MC-135 SAS: p_osc/p_av determinate; psi_beta and angle p/beta not observable",
+TEST_CASE("MC-135 SAS: p_osc/p_av determinate - psi_beta and angle p/beta not observable",
           "[golden][verdicts]") {
   const auto& r = mc135("criteria/mil-f-8785a.toml");
   for (const char* cond : {"cruise1", "cruise2", "power_approach"}) {
@@ -146,7 +146,7 @@ TEST_CASE("MC-135 SAS: p_osc/p_av determinate; psi_beta and angle p/beta not obs
 
 TEST_CASE(
     "MC-135: spiral time to half within 5 % of ln 2 / |lambda_s| where the spiral is the "
-    "slowest mode; the Cruise 2 SAS spiral root is found",
+    "slowest mode - the Cruise 2 SAS spiral root is found",
     "[golden][verdicts]") {
   const auto& r = mc135("criteria/mil-f-8785a.toml");
   int checked = 0;
@@ -173,7 +173,7 @@ TEST_CASE(
   CHECK(c2->real_part_per_s == Approx(-0.00416).epsilon(0.01));
 }
 
-TEST_CASE("MC-135 8785C: modal requirements graded on the modes; PA SAS meets everything",
+TEST_CASE("MC-135 8785C: modal requirements graded on the modes - PA SAS meets everything",
           "[golden][verdicts]") {
   const auto& r = mc135("criteria/mil-f-8785c.toml");
   const auto& c1b = config(r, "cruise1", "basic");

@@ -180,7 +180,7 @@ TEST_CASE("temporaries of dead runs are removed by the next write there", "[io][
   CHECK(names_in(dir) == std::set<std::string>{".notes.tmp.txt", "y.json", live_file, live_folder});
 }
 
-TEST_CASE("a report folder is published as a whole, and an interrupted one leaves the old set",
+TEST_CASE("a report folder is published as a whole - and an interrupted one leaves the old set",
           "[io][paths]") {
   const auto out = fresh("publish");
   const auto dir = out / "mc135";

@@ -112,7 +112,7 @@ N_dr = -0.33047
   CHECK(spiral);
 }
 
-TEST_CASE("bad case files: one clear message naming file, line and key", "[io][case]") {
+TEST_CASE("bad case files: one clear message naming file - line and key", "[io][case]") {
   const std::string good = slurp(data_path("cases/example_dimensional.toml"));
   REQUIRE_NOTHROW(parse_case(good, "c.toml"));
   struct Bad {
@@ -201,7 +201,7 @@ TEST_CASE("bad case files: one clear message naming file, line and key", "[io][c
   }
 }
 
-TEST_CASE("ids that name report files are validated where they enter, with a located message",
+TEST_CASE("ids that name report files are validated where they enter - with a located message",
           "[io][case][paths]") {
   const std::string good = slurp(data_path("cases/example_dimensional.toml"));
   // TOML spellings of hostile ids.
@@ -294,8 +294,8 @@ void same_roots(const CaseFile& a, const CaseFile& b, const std::string& cond, d
 }
 }  // namespace
 
-TEST_CASE("published data as printed: side force over airspeed, dynamic pressure, stability "
-          "inertias, sign conventions",
+TEST_CASE("published data as printed: side force over airspeed - dynamic pressure - stability "
+          "inertias - sign conventions",
           "[io][case]") {
   const std::string text = navion_text();
   const auto base = parse_case(text, "navion.toml");

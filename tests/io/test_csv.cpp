@@ -92,7 +92,7 @@ TEST_CASE("csv: header variants give the same table", "[io][csv]") {
   }
 }
 
-TEST_CASE("csv: delimiter, unit row and comments are reported", "[io][csv]") {
+TEST_CASE("csv: delimiter - unit row and comments are reported", "[io][csv]") {
   const auto t = parse("# a\n#b\ntime;beta\ns;rad\n0;1\n");
   CHECK(t.delimiter == ';');
   CHECK(t.unit_row);
@@ -110,7 +110,7 @@ TEST_CASE("csv: delimiter, unit row and comments are reported", "[io][csv]") {
   CHECK(q.columns[1].unit == "deg");
 }
 
-TEST_CASE("csv: suffix tokens, longest first; unknown suffix means no unit", "[io][csv]") {
+TEST_CASE("csv: suffix tokens - longest first - unknown suffix means no unit", "[io][csv]") {
   const auto t = parse(
       "time_s,p_deg_s,ay_ft_s2,az_m_s2,n_g,delta_r_sas_deg,p_ocr_damaged,x_rad_s,flap_pct\n"
       "0,1,2,3,4,5,0,6,7\n");
@@ -254,7 +254,7 @@ TEST_CASE("csv: malformed corpus gives InputError with line and column", "[io][c
   }
 }
 
-TEST_CASE("csv: a 2 GB line stops at the cap, quickly", "[io][csv]") {
+TEST_CASE("csv: a 2 GB line stops at the cap - quickly", "[io][csv]") {
   EndlessLine source(std::size_t{2} << 30);
   std::istream in(&source);
   CsvReadOptions o;

@@ -75,7 +75,7 @@ duration_s = 10
   CHECK(plan[0].magnitude_deg == 1.0);
 }
 
-TEST_CASE("test plan: failures name line, column and key", "[test_plan]") {
+TEST_CASE("test plan: failures name line - column and key", "[test_plan]") {
   struct Row {
     const char* what;
     std::string text;

@@ -24,7 +24,7 @@ CsvTable table_from(const std::string& text, std::vector<std::string> time_names
 }
 }  // namespace
 
-TEST_CASE("trace description: the documented example maps, converts and flips", "[io][desc]") {
+TEST_CASE("trace description: the documented example maps - converts and flips", "[io][desc]") {
   const auto d = read_trace_description_file(kData + "/traces/recorder_example.toml");
   REQUIRE(d.data_file);
   CHECK(d.aileron_convention == SignConvention::standard);
@@ -154,7 +154,7 @@ TEST_CASE("trace description: --map text parsing", "[io][desc]") {
   }
 }
 
-TEST_CASE("trace description: bad files name file, line, column and key", "[io][desc]") {
+TEST_CASE("trace description: bad files name file - line - column and key", "[io][desc]") {
   struct Bad {
     std::string file;
     long line;

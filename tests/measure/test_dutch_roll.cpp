@@ -28,7 +28,7 @@ TEST_CASE("TPR relation reproduces the reference table", "[dutch_roll]") {
   CHECK(std::isnan(damping_ratio_from_transient_peak_ratio(-1.0)));
 }
 
-TEST_CASE("damped sinusoids: zeta within 1 %, omega_n within 0.5 %", "[dutch_roll]") {
+TEST_CASE("damped sinusoids: zeta within 1 % - omega_n within 0.5 %", "[dutch_roll]") {
   for (double zeta : {0.02, 0.05, 0.1, 0.2, 0.4, 0.7}) {
     for (double wn : {0.3, 1.0, 3.0}) {
       for (double rate : {20.0, 50.0, 200.0}) {
@@ -93,7 +93,7 @@ std::vector<std::pair<double, double>> brute_extrema(const std::function<double(
 }
 }  // namespace
 
-TEST_CASE("two modes: every pair listed, reported values are the minimum over pairs",
+TEST_CASE("two modes: every pair listed - reported values are the minimum over pairs",
           "[dutch_roll]") {
   auto m1 = test::damped_cosine(0.12, 1.0, 1.0, 0.3);
   auto m2 = test::damped_cosine(0.05, 1.35, 0.35, 1.1);
@@ -130,7 +130,7 @@ TEST_CASE("two modes: every pair listed, reported values are the minimum over pa
   CHECK(r.damping_frequency_product.value == pmin);
 }
 
-TEST_CASE("noisy damped sinusoid: zeta within 5 %, omega_n within 2 %", "[dutch_roll]") {
+TEST_CASE("noisy damped sinusoid: zeta within 5 % - omega_n within 2 %", "[dutch_roll]") {
   // White Gaussian noise, sigma = 1 % of the first peak, 50 Hz, T = 6.3 s. Smoothing used
   // (documented in docs/measurements.md): detection on a +-0.5 s (T/12) moving average,
   // least-squares parabola over +-1.0 s (T/6), ripple threshold 10 %, peaks down to 50 % of

@@ -13,7 +13,7 @@ Signal sig(const Trace& t, const char* ch = "x") {
 }
 }  // namespace
 
-TEST_CASE("parabolic refinement is exact for a parabola, uneven spacing too", "[extrema]") {
+TEST_CASE("parabolic refinement is exact for a parabola - uneven spacing too", "[extrema]") {
   auto f = [](double t) { return 3 - 2 * (t - 1.234) * (t - 1.234); };
   for (std::vector<double> ts : {std::vector<double>{0, 0.5, 1.0, 1.5, 2.0, 2.5},
                                  std::vector<double>{0, 0.4, 1.1, 1.9, 2.2, 3}}) {
@@ -30,7 +30,7 @@ TEST_CASE("parabolic refinement is exact for a parabola, uneven spacing too", "[
   }
 }
 
-TEST_CASE("alternation, ripple rule, window discounting", "[extrema]") {
+TEST_CASE("alternation - ripple rule - window discounting", "[extrema]") {
   // sine with a small ripple: only the big extrema survive
   auto f = [](double t) { return std::sin(t) + 0.01 * std::sin(23 * t); };
   auto s = sig(test::make_trace(0, 20, 100, {{"x", "deg", f}}));
@@ -64,7 +64,7 @@ TEST_CASE("the published Cruise 2 roll-rate dip at 2.8 s is ignored", "[extrema]
   CHECK(r.extrema[1].value == Approx(0.61).epsilon(0.01));
 }
 
-TEST_CASE("clipped, flat and short signals", "[extrema]") {
+TEST_CASE("clipped - flat and short signals", "[extrema]") {
   auto clip = sig(test::make_trace(
       0, 10, 20, {{"x", "deg", [](double t) { return std::min(std::sin(t), 0.8); }}}));
   auto r = find_extrema(clip, 0.0, 0.0, 10.0);

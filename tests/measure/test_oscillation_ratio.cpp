@@ -74,7 +74,7 @@ Peaks dense_peaks(const std::function<double(double)>& f, double t0, double t1) 
 }
 }  // namespace
 
-TEST_CASE("analytic roll responses: both formulas, threshold at 0.2", "[oscillation_ratio]") {
+TEST_CASE("analytic roll responses: both formulas - threshold at 0.2", "[oscillation_ratio]") {
   auto f = [](double t) {
     return t <= 0 ? 0.0 : 1 - std::exp(-1.5 * t) + 0.4 * std::exp(-0.08 * t) * std::sin(1.1 * t);
   };
@@ -96,7 +96,7 @@ TEST_CASE("analytic roll responses: both formulas, threshold at 0.2", "[oscillat
   }
 }
 
-TEST_CASE("monotonic roll rate gives 0 with a note; failure paths", "[oscillation_ratio]") {
+TEST_CASE("monotonic roll rate gives 0 with a note - failure paths", "[oscillation_ratio]") {
   auto mono = test::make_trace(
       -1, 10, 20, {{"p", "deg/s", [](double t) { return t < 0 ? 0 : 1 - std::exp(-2 * t); }}});
   OscillationRatioOptions with_td;
@@ -155,7 +155,7 @@ TEST_CASE("bank oscillation ratio after an impulse", "[oscillation_ratio]") {
   CHECK(reason_code(measure_bank_oscillation_ratio(ts, o).reason) == reason::record_too_short);
 }
 
-TEST_CASE("no oscillation is a determinate 0, a shallow minimum is kept", "[oscillation_ratio]") {
+TEST_CASE("no oscillation is a determinate 0 - a shallow minimum is kept", "[oscillation_ratio]") {
   // A first peak followed by a monotonic decay (MC-135 Cruise 1 SAS shape): 0, with the
   // hysteresis bound; T_d = 6 s, record 20 s.
   auto decay = [](double t) { return t <= 0 ? 0.0 : 8.0 * t * std::exp(-t / 1.5) + 0.1 * t; };

@@ -62,7 +62,7 @@ TEST_CASE("delay-free sinusoids on ramps: psi_beta and angle p/beta within 1 deg
   }
 }
 
-TEST_CASE("MIL-F-8785C worked example: t = 2.95 s, T_d = 3.5 s gives -303 deg", "[phase]") {
+TEST_CASE("MIL-F-8785C worked example: t = 2.95 s - T_d = 3.5 s gives -303 deg", "[phase]") {
   auto beta = [](double t) { return std::cos(2 * kPi * (t - 2.95) / 3.5); };
   auto tr = test::make_trace(0, 15, 50, {{"beta", "deg", beta}});
   PhaseOptions o;

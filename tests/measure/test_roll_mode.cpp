@@ -67,7 +67,7 @@ TEST_CASE("roll mode failure paths", "[roll_mode]") {
         reason::wrong_unit_dimension);
 }
 
-TEST_CASE("decay: the peak of the roll the input drove, not the opposite Dutch-roll swing",
+TEST_CASE("decay: the peak of the roll the input drove - not the opposite Dutch-roll swing",
           "[roll_mode]") {
   // After the removal p decays from +2 deg/s (tau 1.2 s) while a Dutch-roll swing drives it
   // to -3 deg/s within the peak search: K must be the +2 deg/s, T0 at the removal.

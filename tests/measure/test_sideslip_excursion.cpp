@@ -7,7 +7,7 @@
 using namespace fqcheck;
 using namespace fqcheck::measure;
 
-TEST_CASE("published traces: DBMAX (0-2 s, max - min) matches the program", "[sideslip]") {
+TEST_CASE("published traces: DBMAX (0-2 s - max - min) matches the program", "[sideslip]") {
   // mc135-airframe.md 6.5: C1 0.07231, C2 about 0.021 (beta(2 s) 0.0147-0.0149 judged
   // damaged, minus the minimum -0.006172: here beta(2 s) is interpolated between the
   // unflagged 1.8 and 2.1 s rows), PA 0.2247 (print 0.2340 damaged); 2 %.
@@ -68,7 +68,7 @@ TEST_CASE("Delta beta_max window and amount rules", "[sideslip]") {
   CHECK(reason_code(measure_sideslip_max_change(tr, o).reason) == reason::window_outside_record);
 }
 
-TEST_CASE("small-input bank change within the window max(periods T_d, minimum)", "[sideslip]") {
+TEST_CASE("small-input bank change within the window max(periods T_d - minimum)", "[sideslip]") {
   // phi = 5 t deg: the largest change within a window of length L from t = 0 is 5 L.
   auto tr = test::make_trace(0, 20, 10, {{"phi", "deg", [](double t) { return 5 * t; }}});
   struct Row {

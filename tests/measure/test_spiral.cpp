@@ -39,7 +39,7 @@ TEST_CASE("exponential growth: time to double within 1 %", "[spiral]") {
   }
 }
 
-TEST_CASE("convergent spiral: time to double +inf, time to half", "[spiral]") {
+TEST_CASE("convergent spiral: time to double +inf - time to half", "[spiral]") {
   struct Row {
     double thalf, record;
   };
@@ -57,7 +57,7 @@ TEST_CASE("convergent spiral: time to double +inf, time to half", "[spiral]") {
   }
 }
 
-TEST_CASE("release later in the record; failure paths", "[spiral]") {
+TEST_CASE("release later in the record - failure paths", "[spiral]") {
   auto f = [](double t) { return t < 3 ? 20.0 : 20 * std::exp(std::log(2.0) / 10 * (t - 3)); };
   auto tr = test::make_trace(0, 30, 10, {{"phi", "deg", f}});
   SpiralOptions o;
@@ -73,7 +73,7 @@ TEST_CASE("release later in the record; failure paths", "[spiral]") {
   CHECK(reason_code(measure_spiral(tr, o).time_to_half.reason) == reason::window_outside_record);
 }
 
-TEST_CASE("spiral: trend with a Dutch-roll wobble and the roll subsidence, both signs",
+TEST_CASE("spiral: trend with a Dutch-roll wobble and the roll subsidence - both signs",
           "[spiral]") {
   // phi = 20 e^{lambda t} + wobble at the Dutch-roll frequency (given, as a check gives it)
   // + roll subsidence: the fitted trend's ln 2 / |lambda| within 1 %, the sign decided.
@@ -107,7 +107,7 @@ TEST_CASE("spiral: trend with a Dutch-roll wobble and the roll subsidence, both 
   }
 }
 
-TEST_CASE("spiral: a bank angle that runs away through zero diverges, never halves", "[spiral]") {
+TEST_CASE("spiral: a bank angle that runs away through zero diverges - never halves", "[spiral]") {
   // MC-135 Cruise 1 with C_n_beta = -0.004 (roots +0.875, +0.057): phi 20 -> -62 deg at 5 s
   // and on to -1e22. A signed reading called that "halved"; |phi| and the trend do not.
   auto f = [](double t) { return 20 * (2.0 * std::exp(0.057 * t) - std::exp(0.875 * t) * 1.0); };
@@ -119,7 +119,7 @@ TEST_CASE("spiral: a bank angle that runs away through zero diverges, never halv
 }
 
 TEST_CASE(
-    "spiral: a record too short to tell the sign gives a lower bound, never a pass by default",
+    "spiral: a record too short to tell the sign gives a lower bound - never a pass by default",
     "[spiral]") {
   // lambda = -0.002 1/s with a large wobble and 2-deg disturbances, 5.5 s of fit: the sign
   // is not decided, and both times are conservative lower bounds.

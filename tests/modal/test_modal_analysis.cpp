@@ -81,7 +81,7 @@ TEST_CASE("synthetic decoupled system: analytic mode numbers and labels", "[moda
   CHECK(find_mode(a, ModeKind::augmentation_real) == nullptr);
 }
 
-TEST_CASE("unstable real mode: time to double, no time to half", "[modal][modes]") {
+TEST_CASE("unstable real mode: time to double - no time to half", "[modal][modes]") {
   fqcheck::StateSpace s;
   s.A = Eigen::MatrixXd::Zero(2, 2);
   s.A(0, 0) = -2.0;  // p
@@ -152,7 +152,7 @@ TEST_CASE("MC-135 airframe modes against the published Appendix D roots",
   }
 }
 
-TEST_CASE("MC-135 characteristic quartic coefficients (Appendix D B, C, D, E)",
+TEST_CASE("MC-135 characteristic quartic coefficients (Appendix D B - C - D - E)",
           "[modal][modes][golden]") {
   struct Quartic {
     const char* name;
@@ -241,7 +241,7 @@ TEST_CASE(
 }
 
 TEST_CASE(
-    "MC-135 yaw damper closed loop: two pairs near the Dutch roll, augmentation modes labelled",
+    "MC-135 yaw damper closed loop: two pairs near the Dutch roll - augmentation modes labelled",
     "[modal][modes][augmentation]") {
   SECTION("Cruise 1, K_F = .219: thesis eq 2-22 roots") {
     const ModalAnalysis a =
@@ -318,7 +318,7 @@ TEST_CASE("modal analysis failure paths throw std::invalid_argument", "[modal][m
   CHECK_THROWS_AS(analyze_modes(wrong_names), std::invalid_argument);
 }
 
-TEST_CASE("defective state matrix: participation from eigenvector magnitudes, with a note",
+TEST_CASE("defective state matrix: participation from eigenvector magnitudes - with a note",
           "[modal][modes]") {
   fqcheck::StateSpace s;
   s.A = Eigen::MatrixXd::Zero(2, 2);

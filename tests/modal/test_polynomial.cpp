@@ -81,7 +81,7 @@ TEST_CASE("roots of polynomials with known roots", "[modal][polynomial]") {
   }
 }
 
-TEST_CASE("exact zero roots are split off; leading zeros ignored", "[modal][polynomial]") {
+TEST_CASE("exact zero roots are split off - leading zeros ignored", "[modal][polynomial]") {
   const std::vector<Complex> r = polynomial_roots({0.0, 1.0, -1.0, 0.0, 0.0});  // s^2 (s - 1)
   REQUIRE(r.size() == 3);
   CHECK(r[0] == Complex(0, 0));

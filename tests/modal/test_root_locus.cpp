@@ -148,7 +148,7 @@ TEST_CASE("root-locus failure paths", "[modal][locus]") {
   CHECK_THROWS_AS(follow_branch({}, Complex(0, 0)), std::invalid_argument);
 }
 
-TEST_CASE("MC-135 yaw damper, Cruise 1: thesis eq 2-18, 2-22 and Appendix E",
+TEST_CASE("MC-135 yaw damper - Cruise 1: thesis eq 2-18 - 2-22 and Appendix E",
           "[modal][locus][golden]") {
   const YawDamperLoop yd = yaw_damper_loop(mc135_test::cruise1());
   // eq 2-18: K = -132 x 10^8 K_F
@@ -207,7 +207,7 @@ TEST_CASE("MC-135 yaw damper, Cruise 1: thesis eq 2-18, 2-22 and Appendix E",
 }
 
 TEST_CASE(
-    "MC-135 yaw damper: maximum zeta omega_n of the troublesome pair (thesis l. 607-611, 722)",
+    "MC-135 yaw damper: maximum zeta omega_n of the troublesome pair (thesis l. 607-611 - 722)",
     "[modal][locus][golden]") {
   SECTION("Cruise 1: maximum .29, reached at K_F = .219") {
     const std::vector<BranchPoint> branch =

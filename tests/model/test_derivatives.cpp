@@ -7,7 +7,7 @@
 using namespace fqcheck;
 using V = DerivativeVariable;
 
-TEST_CASE("stability-axis inertias reproduce the printed IX, IZ, IXZ", "[model]") {
+TEST_CASE("stability-axis inertias reproduce the printed IX - IZ - IXZ", "[model]") {
   struct Row {
     double ixb, izb, alpha_deg, ix, iz, ixz;
   };

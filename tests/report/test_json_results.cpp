@@ -65,7 +65,7 @@ int validate_with_schema(const json& doc, std::string& output) {
 
 }  // namespace
 
-TEST_CASE("results JSON: header, case, condition, configuration", "[report][json]") {
+TEST_CASE("results JSON: header - case - condition - configuration", "[report][json]") {
   const auto doc = report::check_result_to_json(sample_check_result());
   CHECK(doc["schema"] == "fqcheck-results/2");
   CHECK(doc["tool"]["name"] == "fqcheck");
@@ -100,7 +100,7 @@ TEST_CASE("results JSON: header, case, condition, configuration", "[report][json
   CHECK(sas["context"]["roll_mode_time_constant_s"].is_null());
 }
 
-TEST_CASE("results JSON: maneuvers, measurements and provenance", "[report][json]") {
+TEST_CASE("results JSON: maneuvers - measurements and provenance", "[report][json]") {
   const auto doc = report::check_result_to_json(sample_check_result());
   const auto& sas = sas_of(doc);
   const auto& release = find_by(sas["maneuvers"], "id", "bank_release_20");
@@ -344,7 +344,7 @@ TEST_CASE("results JSON: parameter overrides and scopes at the top level",
   CHECK(rc == 0);
 }
 
-TEST_CASE("results JSON text: no inf/NaN literals, invalid UTF-8 replaced", "[report][json]") {
+TEST_CASE("results JSON text: no inf/NaN literals - invalid UTF-8 replaced", "[report][json]") {
   auto r = sample_check_result();
   r.cases[0].case_file.aircraft_name = "bad \xff byte";
   std::string text;
@@ -429,7 +429,7 @@ TEST_CASE("broken results documents fail the schema", "[report][json][schema]") 
   }
 }
 
-TEST_CASE("results JSON of a real check (MC-135, 8785C) validates; counts agree",
+TEST_CASE("results JSON of a real check (MC-135 - 8785C) validates - counts agree",
           "[report][json][schema]") {
   const auto c = load_case(source_path("cases/mc135.toml"));
   const auto crit = criteria::load_criteria(source_path("criteria/mil-f-8785c.toml"));

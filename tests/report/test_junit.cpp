@@ -44,7 +44,7 @@ int xmllint(const std::string& xml, std::string& output) {
 
 }  // namespace
 
-TEST_CASE("JUnit: suites, counts and status mapping", "[report][junit]") {
+TEST_CASE("JUnit: suites - counts and status mapping", "[report][junit]") {
   const auto xml = report::check_result_to_junit(sample_check_result());
   CHECK(xml.rfind("<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n", 0) == 0);
   CHECK(tag_containing(xml, "<testsuites") ==
