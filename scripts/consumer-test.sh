@@ -28,6 +28,16 @@ echo "consumer-test: fqcheck built and installed in $((SECONDS - start)) s"
 
 [ -x "$prefix/bin/fqcheck" ] || { echo "consumer-test: FAIL: $prefix/bin/fqcheck not installed" >&2; exit 1; }
 "$prefix/bin/fqcheck" --version
+# The installed program finds its criteria and cases by name from any directory (exit 0 or 1:
+# the MC-135's basic airframes fail requirements; 2 would be "cannot find").
+set +e
+(cd / && env -u FQCHECK_DATA_DIR "$prefix/bin/fqcheck" check mc135 --criteria mil-f-8785c --quiet)
+status=$?
+set -e
+if [ "$status" -ne 0 ] && [ "$status" -ne 1 ]; then
+  echo "consumer-test: FAIL: 'fqcheck check mc135 --criteria mil-f-8785c' from / exited $status" >&2
+  exit 1
+fi
 if [ -d "$prefix/include/fqcheck/io/internal" ]; then
   echo "consumer-test: FAIL: the io area's internal headers are installed" >&2
   exit 1

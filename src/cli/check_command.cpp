@@ -7,6 +7,7 @@
 #include "fqcheck/cli/commands.hpp"
 #include "fqcheck/cli/outputs.hpp"
 #include "fqcheck/criteria/loader.hpp"
+#include "fqcheck/criteria/locate.hpp"
 #include "fqcheck/evaluation/check_case.hpp"
 #include "fqcheck/report/json_results.hpp"
 #include "fqcheck/report/junit.hpp"
@@ -61,13 +62,15 @@ void print_summary(const evaluation::CheckResult& r) {
 }  // namespace
 
 int run_check(const CheckArgs& a) {
-  std::string criteria_file = a.criteria_file;
-  if (criteria_file.empty()) criteria_file = "criteria/mil-f-8785a.toml";
+  // A path, or a shipped criteria file by name ("mil-f-8785c"): criteria/locate.hpp.
+  const std::string criteria_file =
+      criteria::locate_criteria(a.criteria_file.empty() ? "mil-f-8785a" : a.criteria_file)
+          .string();
   const auto criteria = criteria::load_criteria(criteria_file);
 
   // Load every input before writing anything: a bad input leaves existing outputs intact.
   std::vector<CaseFile> cases;
-  for (const auto& f : a.case_files) cases.push_back(load_case(f));
+  for (const auto& f : a.case_files) cases.push_back(load_case(criteria::locate_case(f)));
   std::vector<const CaseFile*> case_ptrs;
   for (const auto& c : cases) case_ptrs.push_back(&c);
   const ParameterSet overrides = parameter_overrides(a.parameters, case_ptrs);

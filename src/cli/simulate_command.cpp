@@ -4,6 +4,7 @@
 
 #include "fqcheck/cli/commands.hpp"
 #include "fqcheck/cli/outputs.hpp"
+#include "fqcheck/criteria/locate.hpp"
 #include "fqcheck/evaluation/check_case.hpp"
 #include "fqcheck/io/case_file.hpp"
 #include "fqcheck/modal/modal_analysis.hpp"
@@ -24,7 +25,7 @@ int run_simulate(const SimulateArgs& a) {
   // Where the metadata goes (docs/results-format.md section 5). A --metadata
   // sidecar|comments|none option is to be added in app.cpp / commands.hpp.
   const report::TraceMetadata metadata = report::TraceMetadata::sidecar;
-  const auto c = load_case(a.case_file);
+  const auto c = load_case(criteria::locate_case(a.case_file));
   const ParameterSet overrides = parameter_overrides(a.parameters, {&c});
   const auto sys = build_system(c, a.condition, a.configuration, overrides);
   if (a.csv) {  // links, FIFOs, two names for one file: refused up front
