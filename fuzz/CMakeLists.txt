@@ -19,3 +19,10 @@ target_link_libraries(fuzz_recorded PRIVATE fqcheck::evaluation fqcheck::io fqch
 target_compile_definitions(fuzz_recorded PRIVATE FQCHECK_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 target_compile_options(fuzz_recorded PRIVATE -fsanitize=fuzzer,address,undefined)
 target_link_options(fuzz_recorded PRIVATE -fsanitize=fuzzer,address,undefined)
+# The command line in-process (fqcheck::cli::run, which needs FQCHECK_CLI=ON, the default);
+# fixtures from the source tree.
+add_executable(fuzz_cli_args fuzz_cli_args.cpp)
+target_link_libraries(fuzz_cli_args PRIVATE fqcheck::cli fqcheck_warnings)
+target_compile_definitions(fuzz_cli_args PRIVATE FQCHECK_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+target_compile_options(fuzz_cli_args PRIVATE -fsanitize=fuzzer,address,undefined)
+target_link_options(fuzz_cli_args PRIVATE -fsanitize=fuzzer,address,undefined)

@@ -2,8 +2,11 @@
 # Builds the libFuzzer targets with clang in build-fuzz and runs each for a bounded time.
 #   fuzz/run.sh                 # 30 s per target
 #   FUZZ_SECONDS=300 fuzz/run.sh
+#   FUZZ_TARGETS="fuzz_cli_args" fuzz/run.sh   # some targets only
 # Needs the Debian packages clang and libclang-rt-14-dev. Exit status != 0 when a target
 # finds a crash, a sanitizer error, a leak or a timeout (artifacts in build-fuzz/artifacts/).
+# fuzz_cli_args runs the command line in-process from a private folder under /tmp (see the
+# target's header): corpus and artifact paths are absolute for that reason.
 set -euo pipefail
 root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 build="${FQCHECK_FUZZ_BUILD:-$root/build-fuzz}"
@@ -15,10 +18,11 @@ CXX=clang++ cmake -S "$root" -B "$build" -G Ninja \
   -DCMAKE_CXX_COMPILER=clang++ -DCMAKE_BUILD_TYPE=RelWithDebInfo \
   -DFQCHECK_FUZZ=ON -DBUILD_TESTING=OFF -DFQCHECK_WERROR=OFF \
   -DCMAKE_CXX_FLAGS="$flags" >/dev/null
-cmake --build "$build" --target fuzz_csv fuzz_trace_description fuzz_case_criteria fuzz_recorded -j"$jobs"
+targets=(${FUZZ_TARGETS:-fuzz_csv fuzz_trace_description fuzz_case_criteria fuzz_recorded fuzz_cli_args})
+cmake --build "$build" --target "${targets[@]}" -j"$jobs"
 
 status=0
-for t in fuzz_csv fuzz_trace_description fuzz_case_criteria fuzz_recorded; do
+for t in "${targets[@]}"; do
   work="$build/corpus/$t"
   artifacts="$build/artifacts/$t/"
   mkdir -p "$work" "$artifacts"

@@ -119,3 +119,12 @@ if(FQCHECK_INSTALL)
     ENVIRONMENT FQCHECK_DATA_DIR=${_consumer}/prefix/${CMAKE_INSTALL_DATADIR}/fqcheck
     LABELS package TIMEOUT 900)
 endif()
+
+# Layering: every area includes only itself and the areas it declares as DEPS in the top-level
+# CMakeLists.txt, every declared dependency is used, and the graph is acyclic.
+find_package(Python3 COMPONENTS Interpreter)
+if(Python3_Interpreter_FOUND)
+  add_test(NAME "layering: every include of an area is a declared dependency"
+           COMMAND ${Python3_EXECUTABLE} ${PROJECT_SOURCE_DIR}/scripts/check-layering.py
+                   ${PROJECT_SOURCE_DIR})
+endif()

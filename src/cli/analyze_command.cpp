@@ -3,10 +3,13 @@
 #include <algorithm>
 #include <filesystem>
 #include <iostream>
+#include <stdexcept>
 
 #include "fqcheck/cli/commands.hpp"
 #include "fqcheck/cli/outputs.hpp"
+#include "fqcheck/core/error.hpp"
 #include "fqcheck/criteria/loader.hpp"
+#include "fqcheck/criteria/locate.hpp"
 #include "fqcheck/evaluation/recorded.hpp"
 #include "fqcheck/io/csv.hpp"
 #include "fqcheck/io/trace_description.hpp"
@@ -46,7 +49,7 @@ int run_analyze(const AnalyzeArgs& a) {
       throw InputError({"", 0, 0, "--criteria"},
                        "grading a recorded trace needs --class and --category");
     }
-    cr = criteria::load_criteria(*a.criteria_file);
+    cr = criteria::load_criteria(criteria::locate_criteria(*a.criteria_file));
   }
   if (a.aircraft_class) {
     auto c = parse_aircraft_class(*a.aircraft_class);
@@ -92,7 +95,16 @@ int run_analyze(const AnalyzeArgs& a) {
   if (a.junit_file) {
     files.push_back({file_targets[a.json_file ? 1 : 0], report::check_result_to_junit(result)});
   }
-  const auto written = write_outputs(reports, files);
+  std::vector<fs::path> written;
+  try {
+    written = write_outputs(reports, files);
+  } catch (const InputError&) {
+    throw;
+  } catch (const std::runtime_error& e) {
+    // io/atomic_file.hpp: the writers' std::runtime_error is an I/O failure that names the
+    // path (permission, disk full, read-only file system): the user's to fix, exit 2.
+    throw IoError(e.what());
+  }
 
   if (!a.quiet) {
     const auto& rep = analysis.conditioning;

@@ -6,6 +6,7 @@
 #include <set>
 
 #include "fqcheck/cli/commands.hpp"
+#include "fqcheck/criteria/locate.hpp"
 #include "fqcheck/io/case_file.hpp"
 #include "fqcheck/report/modal_report.hpp"
 
@@ -58,7 +59,7 @@ ParameterSet parameter_overrides(const std::vector<std::string>& items,
 }
 
 int run_modal(const ModalArgs& a) {
-  const auto c = load_case(a.case_file);
+  const auto c = load_case(criteria::locate_case(a.case_file));
   const auto overrides = parameter_overrides(a.parameters, {&c});
   std::vector<std::string> conds = a.conditions, cfgs = a.configurations;
   if (conds.empty()) {

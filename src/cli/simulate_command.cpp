@@ -22,9 +22,14 @@ namespace fqcheck::cli {
 // names) and its metadata in FILE.json beside it, both published atomically, the CSV streamed
 // to disk; without --csv the plain CSV goes to standard output and the metadata nowhere.
 int run_simulate(const SimulateArgs& a) {
-  // Where the metadata goes (docs/results-format.md section 5). A --metadata
-  // sidecar|comments|none option is to be added in app.cpp / commands.hpp.
-  const report::TraceMetadata metadata = report::TraceMetadata::sidecar;
+  // Where the metadata goes (docs/results-format.md section 5).
+  const auto mode = report::parse_trace_metadata(a.metadata);
+  if (!mode) {
+    throw InputError({"", 0, 0, "--metadata"},
+                     fmt::format("unknown metadata mode '{}' (sidecar, comments or none)",
+                                 a.metadata));
+  }
+  const report::TraceMetadata metadata = *mode;
   const auto c = load_case(criteria::locate_case(a.case_file));
   const ParameterSet overrides = parameter_overrides(a.parameters, {&c});
   const auto sys = build_system(c, a.condition, a.configuration, overrides);

@@ -2,6 +2,7 @@
 
 #include <fmt/format.h>
 
+#include <Eigen/Eigenvalues>
 #include <algorithm>
 #include <map>
 #include <optional>
@@ -252,9 +253,62 @@ StateSpace ClosedLoopSystem::linear() const {
   return ss;
 }
 
+namespace {
+
+// Bounds on the closed loop, saturations in their linear range or held. Case files bound
+// derivatives and named parameters at 1e6 each, but not their products (N_dr * K_r * a servo
+// gain) nor literal block gains: loops with a mode near 1.6e5 rad/s (a servo gain of 1e11 in
+// the example yaw damper) or 4.5e6 rad/s (N_dr = -1e6 with K_r = 1e6) stalled the simulator
+// at the rudder limiter, and matrix entries beyond about 1e100 overflow the characteristic
+// polynomial. A mode of 1e4 rad/s (1.6 kHz) is far above any airframe, sensor or servo model
+// (MC-135: below 100 rad/s) and ten times below the first stall seen.
+constexpr double kMaxDynamicsEntry = 1e9;  // 1/s; checked first (no overflow in the modes)
+constexpr double kMaxModeRadS = 1e4;
+
+void check_magnitudes(const ClosedLoopSystem& s) {
+  for (const auto* m : {&s.A, &s.B, &s.W, &s.C, &s.D, &s.V}) {
+    if (!m->allFinite()) {
+      throw std::invalid_argument(
+          "the closed loop has non-finite entries: a gain, coefficient or derivative overflows "
+          "when the loop is closed");
+    }
+  }
+  const Eigen::MatrixXd linear = s.linear().A;
+  for (const auto* m : {&s.A, &linear}) {
+    Eigen::Index i = 0, j = 0;
+    const double largest = m->cwiseAbs().maxCoeff(&i, &j);
+    if (m->size() > 0 && largest > kMaxDynamicsEntry) {
+      throw std::invalid_argument(fmt::format(
+          "the closed loop's dynamics matrix has an entry of {:.3g} per second (d {}/dt from "
+          "{}), beyond {:g}: a loop gain this large makes the system too stiff to simulate or "
+          "analyse; reduce the gains or coefficients",
+          largest, s.states[static_cast<std::size_t>(i)].name,
+          s.states[static_cast<std::size_t>(j)].name, kMaxDynamicsEntry));
+    }
+  }
+  for (const auto* m : {&s.A, &linear}) {
+    if (m->size() == 0) continue;
+    const Eigen::EigenSolver<Eigen::MatrixXd> solver(*m, /*computeEigenvectors=*/false);
+    if (solver.info() != Eigen::Success) continue;  // the modal analysis reports it
+    const double fastest = solver.eigenvalues().cwiseAbs().maxCoeff();
+    if (fastest > kMaxModeRadS) {
+      throw std::invalid_argument(fmt::format(
+          "the closed loop has a mode at {:.3g} rad/s{}, beyond {:g} rad/s: a loop gain this "
+          "large makes the system too stiff to simulate (the limiter would chatter); reduce the "
+          "gains or coefficients",
+          fastest, m == &s.A && s.has_saturation() ? " with its saturations held" : "",
+          kMaxModeRadS));
+    }
+  }
+}
+
+}  // namespace
+
 ClosedLoopSystem close_loop(const StateSpace& airframe, const BlockDiagram& diagram) {
   Assembler a(airframe, diagram);
-  return a.assemble();
+  ClosedLoopSystem s = a.assemble();
+  check_magnitudes(s);
+  return s;
 }
 
 }  // namespace fqcheck

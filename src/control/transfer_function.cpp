@@ -84,6 +84,13 @@ SisoRealization realize(const TransferFunction& tf) {
   std::vector<double> a(n + 1), b(n + 1, 0.0);
   for (std::size_t i = 0; i <= n; ++i) a[i] = tf.denominator[i] / a0;
   for (std::size_t i = 0; i < num.size(); ++i) b[n + 1 - num.size() + i] = num[i] / a0;
+  for (std::size_t i = 0; i <= n; ++i) {
+    if (!std::isfinite(a[i]) || !std::isfinite(b[i]) || !std::isfinite(b[i] - a[i] * b[0])) {
+      throw std::invalid_argument(fmt::format(
+          "the coefficients overflow when divided by the leading denominator coefficient {:g}",
+          a0));
+    }
+  }
   SisoRealization r;
   r.D = b[0];
   r.A = Eigen::MatrixXd::Zero(n, n);

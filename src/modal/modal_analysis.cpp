@@ -9,6 +9,7 @@
 #include <stdexcept>
 
 #include "balance.hpp"
+#include "fqcheck/core/error.hpp"
 
 namespace fqcheck::modal {
 namespace {
@@ -101,7 +102,7 @@ ModalAnalysis analyze_modes(const StateSpace& system, const ModeIdentificationOp
 
   Eigen::EigenSolver<Eigen::MatrixXd> solver(B, /*computeEigenvectors=*/true);
   if (solver.info() != Eigen::Success) {
-    throw std::runtime_error("analyze_modes: eigenvalue iteration did not converge");
+    throw NumericalError("analyze_modes: eigenvalue iteration did not converge");
   }
   const Eigen::VectorXcd eigenvalues = solver.eigenvalues();
   const Eigen::MatrixXcd V_balanced = solver.eigenvectors();

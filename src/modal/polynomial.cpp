@@ -6,6 +6,7 @@
 #include <stdexcept>
 
 #include "balance.hpp"
+#include "fqcheck/core/error.hpp"
 
 namespace fqcheck::modal {
 namespace {
@@ -164,7 +165,7 @@ std::vector<Complex> polynomial_roots(const Polynomial& p_in) {
     (void)detail::balance(companion);
     Eigen::EigenSolver<Eigen::MatrixXd> solver(companion, /*computeEigenvectors=*/false);
     if (solver.info() != Eigen::Success) {
-      throw std::runtime_error("polynomial_roots: companion eigenvalue iteration did not converge");
+      throw NumericalError("polynomial_roots: companion eigenvalue iteration did not converge");
     }
     const Eigen::VectorXcd eigenvalues = solver.eigenvalues();
     for (Eigen::Index i = 0; i < n; ++i) {
@@ -180,8 +181,7 @@ std::vector<Complex> polynomial_roots(const Polynomial& p_in) {
       }
     }
     if (roots.size() != static_cast<std::size_t>(polynomial_degree(p_in))) {
-      throw std::runtime_error(
-          "polynomial_roots: unpaired complex eigenvalue of the companion matrix");
+      throw NumericalError("polynomial_roots: unpaired complex eigenvalue of the companion matrix");
     }
   }
   std::sort(roots.begin(), roots.end(), [](const Complex& a, const Complex& b) {

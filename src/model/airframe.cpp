@@ -5,6 +5,7 @@
 #include <cmath>
 #include <stdexcept>
 
+#include "fqcheck/core/error.hpp"
 #include "fqcheck/core/units.hpp"
 
 namespace fqcheck {
@@ -34,6 +35,15 @@ StateSpace airframe_state_space(const FlightCondition& fc, const AccelerometerOp
   }
   bb << d.y(V::da) / U, d.y(V::dr) / U;
   const double lead = 1.0 - d.y(V::betadot) / U;
+  if (!(std::abs(lead) >= 1e-6)) {
+    // Reachable from a case file (each derivative is accepted alone): an input error, not a
+    // precondition. The case loader adds the file location where it can.
+    throw InputError(
+        {"", 0, 0, fmt::format("condition.{}.derivatives.Y_betadot", fc.id)},
+        fmt::format("1 - Y_betadot / U0 = {:.3g}: with Y_betadot this close to the airspeed ({} "
+                    "ft/s) the side-force equation cannot be solved for beta-dot",
+                    lead, U));
+  }
   ab /= lead;
   bb /= lead;
 

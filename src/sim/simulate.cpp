@@ -11,6 +11,7 @@
 #include <stdexcept>
 #include <unsupported/Eigen/MatrixFunctions>
 
+#include "fqcheck/core/error.hpp"
 #include "fqcheck/core/units.hpp"
 #include "fqcheck/sim/input_schedule.hpp"
 
@@ -404,7 +405,7 @@ SimulationResult simulate(const ClosedLoopSystem& system, const ManeuverSpec& m,
   const std::size_t max_passes = 1000 * (1 + static_cast<std::size_t>(T));  // 1000 events/s
   while (true) {
     if (++passes > max_passes) {
-      throw std::runtime_error(fmt::format(
+      throw NumericalError(fmt::format(
           "simulation of '{}' made no progress at t = {:.9g} s (saturation corner)", m.id, t));
     }
     while (seg + 1 < schedule.size() && schedule[seg + 1].start_s <= t + 1e-12) ++seg;

@@ -1,8 +1,12 @@
 // Fault injection (issue 16): adversarial inputs through the real binary, each with its
 // expected exit status and message pattern, under a 4 GiB address-space limit and a 10-s
 // time limit. Nothing may crash (a signal), hang (timeout) or exhaust memory; a refusal is
-// exit 2 with a message naming the file and key (or the option); a valid but odd input runs
-// (exit 0 or 1); no output lands outside --out.
+// exit 2 with a message naming the file and key (or the option), never an internal error
+// (exit 3); a valid but odd input runs (exit 0 or 1); no output lands outside --out.
+// Under AddressSanitizer (scripts/asan.sh) the address-space limit is left out: ASan reserves
+// terabytes of shadow address space at start-up.
+#include <unistd.h>
+
 #include <catch2/catch.hpp>
 #include <fstream>
 #include <regex>
@@ -14,11 +18,25 @@
 using namespace fqcheck::testing;
 namespace fs = std::filesystem;
 
+#if defined(__SANITIZE_ADDRESS__)
+#define FQCHECK_TEST_ASAN 1
+#elif defined(__has_feature)
+#if __has_feature(address_sanitizer)
+#define FQCHECK_TEST_ASAN 1
+#endif
+#endif
+
 namespace {
+
+#if defined(FQCHECK_TEST_ASAN)
+const char* const kMemoryLimit = "";
+#else
+const char* const kMemoryLimit = "ulimit -v 4194304 && ";
+#endif
 
 // `fqcheck ARGS` in `dir` under ulimit -v 4 GiB and timeout 10 s; 124 = timed out.
 RunResult run_limited(const fs::path& dir, const std::string& args) {
-  const std::string cmd = "cd '" + dir.string() + "' && ulimit -v 4194304 && timeout 10 '" +
+  const std::string cmd = "cd '" + dir.string() + "' && " + kMemoryLimit + "timeout 10 '" +
                           std::string(FQCHECK_BINARY) + "' " + args + " 2>&1";
   RunResult r;
   FILE* p = ::popen(("bash -c \"" + cmd + "\"").c_str(), "r");
@@ -29,6 +47,17 @@ RunResult run_limited(const fs::path& dir, const std::string& args) {
   const int s = ::pclose(p);
   r.status = WIFEXITED(s) ? WEXITSTATUS(s) : 128 + (WIFSIGNALED(s) ? WTERMSIG(s) : 0);
   return r;
+}
+
+// A temporary folder of this process (concurrent test runs do not share it).
+fs::path own_temp_dir(const std::string& name) {
+  return fresh_temp_dir(name + "-" + std::to_string(::getpid()));
+}
+
+std::string replace_text(std::string text, const std::string& from, const std::string& to) {
+  const auto i = text.find(from);
+  REQUIRE(i != std::string::npos);
+  return text.replace(i, from.size(), to);
 }
 
 std::string replace_line(const std::string& text, const std::string& key,
@@ -65,9 +94,9 @@ const std::string& example() {
 
 }  // namespace
 
-TEST_CASE("fault injection: every numeric case key at 0, -1, nan, inf, 1e308, 1e-308",
+TEST_CASE("fault injection: every numeric case key at 0 - -1 - nan - inf - 1e308 - 1e-308",
           "[cli][faults]") {
-  const auto dir = fresh_temp_dir("faults-keys");
+  const auto dir = own_temp_dir("faults-keys");
   struct Key {
     const char* key;
     bool positive;      // 0 and negatives are refused
@@ -118,11 +147,12 @@ TEST_CASE("fault injection: every numeric case key at 0, -1, nan, inf, 1e308, 1e
     }
   }
   CHECK(runs == 48);
+  fs::remove_all(dir);
 }
 
 TEST_CASE("fault injection: case and criteria files truncated at every eighth of their length",
           "[cli][faults]") {
-  const auto dir = fresh_temp_dir("faults-truncated");
+  const auto dir = own_temp_dir("faults-truncated");
   const std::string crit =
       read_file(fs::path(FQCHECK_SOURCE_DIR) / "criteria" / "mil-f-8785c.toml");
   for (int k = 1; k < 8; ++k) {
@@ -138,11 +168,12 @@ TEST_CASE("fault injection: case and criteria files truncated at every eighth of
     CHECK(r.status == 2);
     CHECK(std::regex_search(r.out, std::regex("k\\.toml:[0-9]+")));
   }
+  fs::remove_all(dir);
 }
 
-TEST_CASE("fault injection: absurd command-line numbers, criteria values and recorded files",
+TEST_CASE("fault injection: absurd command-line numbers - criteria values and recorded files",
           "[cli][faults]") {
-  const auto dir = fresh_temp_dir("faults-misc");
+  const auto dir = own_temp_dir("faults-misc");
   write(dir / "c.toml", example());
   const std::string src = FQCHECK_SOURCE_DIR;
   const std::string crit = read_file(fs::path(src) / "criteria" / "mil-f-8785c.toml");
@@ -194,4 +225,59 @@ TEST_CASE("fault injection: absurd command-line numbers, criteria values and rec
     CHECK(r.status == row.status);
     CHECK(std::regex_search(r.out, std::regex(row.pattern)));
   }
+  fs::remove_all(dir);
+}
+
+TEST_CASE("fault injection: loop gains and coefficients beyond what can be simulated",
+          "[cli][faults]") {
+  // Each number is accepted alone (parameters and derivatives within 1e6, literal block gains
+  // and coefficients unbounded), but the closed loop overflows, has a mode far beyond any
+  // flight-control model (the simulator stalled at the rudder limiter) or divides by zero:
+  // refused when the case is loaded, located, exit 2, never an internal error (exit 3).
+  const auto dir = own_temp_dir("faults-loops");
+  const std::string crit = std::string(FQCHECK_SOURCE_DIR) + "/criteria/mil-f-8785c.toml";
+  struct Row {
+    const char* what;
+    std::string text;
+    std::string args;  // after "check c.toml"
+    int status;
+    std::string pattern;
+  };
+  const std::string located = "c\\.toml:[0-9]+:[0-9]+: configuration\\.yd";
+  const Row rows[] = {
+      {"servo gain 1e308", replace_text(example(), "gain = 20.0", "gain = 1e308"), "", 2,
+       located + ": condition 'cruise': the closed loop.*1e\\+09"},
+      {"servo gain 1e11", replace_text(example(), "gain = 20.0", "gain = 1e11"), "", 2,
+       located + ": .*dynamics matrix has an entry of 5\\.24e\\+10 per second"},
+      {"servo gain 1e9", replace_text(example(), "gain = 20.0", "gain = 1e9"), "", 2,
+       located + ": .*a mode at 1\\.6[0-9]*e\\+04 rad/s"},
+      {"servo gain 1e6 (accepted)", replace_text(example(), "gain = 20.0", "gain = 1e6"), "", 1,
+       ""},
+      {"N_dr -1e6 with --set K_r=1e6", replace_line(example(), "N_dr", "-1e6"), "--set K_r=1e6", 2,
+       located + ": condition 'cruise': the closed loop has a mode at [0-9.]+e\\+06 rad/s"},
+      {"N_dr -1e6 alone (accepted)", replace_line(example(), "N_dr", "-1e6"), "", 1, ""},
+      {"washout denominator [1e-308, 1]",
+       replace_text(example(), "denominator = [2.0, 1.0]", "denominator = [1e-308, 1.0]"), "", 2,
+       "c\\.toml:[0-9]+:[0-9]+: configuration\\.yd\\.block\\.washout: the coefficients "
+       "overflow"},
+      {"Y_betadot = U0",
+       replace_text(example(), "Y_beta = -41.686", "Y_beta = -41.686\nY_betadot = 726.5"), "", 2,
+       "condition\\.cruise\\.derivatives\\.Y_betadot: 1 - Y_betadot / U0 = 0"},
+  };
+  for (const auto& row : rows) {
+    write(dir / "c.toml", row.text);
+    for (const std::string& cmd : {"check c.toml --quiet --criteria '" + crit + "' " + row.args,
+                                   "modal c.toml " + row.args}) {
+      const auto r = run_limited(dir, cmd);
+      INFO(row.what << ": " << cmd << ": exit " << r.status << "\n" << r.out);
+      if (row.status == 2) {
+        CHECK(r.status == 2);
+        CHECK(std::regex_search(r.out, std::regex(row.pattern)));
+      } else {
+        CHECK((r.status == 0 || r.status == 1));
+      }
+      CHECK_THAT(r.out, !Catch::Contains("internal error"));
+    }
+  }
+  fs::remove_all(dir);
 }

@@ -276,3 +276,30 @@ TEST_CASE("simulate flies a case's plan entry sized to the airplane as check doe
   CHECK(off > 100);
   fs::remove_all(dir);
 }
+
+TEST_CASE("simulate --metadata comments and none keep the metadata out of a sidecar",
+          "[cli][simulate]") {
+  const auto dir = own_temp_dir("simulate-metadata");
+  const auto commented = dir / "c.csv";
+  auto r = run_fqcheck(kSimulate + "--duration 2 --metadata comments --csv " + q(commented));
+  INFO(r.out);
+  REQUIRE(r.status == 0);
+  CHECK_FALSE(fs::exists(dir / "c.csv.json"));
+  CHECK_THAT(read_file(commented), Catch::StartsWith("# fqcheck trace v1\n"));
+  const auto back = fqcheck::io::read_trace_csv_file(commented);
+  CHECK(back.metadata().at("condition") == "cruise1");
+  CHECK(back.metadata().at("configuration") == "sas");
+  r = run_fqcheck(kSimulate + "--duration 2 --metadata none --csv " + q(dir / "n.csv"));
+  REQUIRE(r.status == 0);
+  CHECK_FALSE(fs::exists(dir / "n.csv.json"));
+  CHECK_THAT(read_file(dir / "n.csv"), Catch::StartsWith("time_s,"));
+  r = run_fqcheck(kSimulate + "--duration 2 --metadata comments");  // standard output
+  REQUIRE(r.status == 0);
+  CHECK_THAT(r.out, Catch::StartsWith("# fqcheck trace v1\n"));
+  r = run_fqcheck(kSimulate + "--metadata json --csv " + q(dir / "x.csv"));
+  CHECK(r.status == 2);
+  CHECK_THAT(r.out, Catch::Contains("--metadata: unknown metadata mode 'json'"));
+  CHECK_FALSE(fs::exists(dir / "x.csv"));
+  CHECK_THAT(run_fqcheck("simulate --help").out, Catch::Contains("FILE.json"));
+  fs::remove_all(dir);
+}

@@ -25,6 +25,9 @@ struct SimulateArgs {
   std::optional<double> duration_s;
   std::optional<double> start_s;  // quiet lead-in before the input (recorded-data style)
   std::string integrator = "odeint";
+  // Where the trace's metadata goes (report/trace_output.hpp): "sidecar" (FILE.json beside
+  // --csv FILE; none on standard output), "comments" ('#' lines before the header), "none".
+  std::string metadata = "sidecar";
 };
 int run_simulate(const SimulateArgs& a);
 
