@@ -241,7 +241,13 @@ TEST_CASE("simulate streams the CSV: peak memory stays below the size of the tex
   const double peak_bytes = static_cast<double>(usage.ru_maxrss) * 1024.0;  // KiB on Linux
   INFO("CSV " << text_bytes / 1048576 << " MiB, peak RSS " << peak_bytes / 1048576 << " MiB");
   REQUIRE(text_bytes > 50e6);
+#if defined(__SANITIZE_ADDRESS__)
+  // AddressSanitizer's shadow memory and quarantine inflate the RSS (258 MiB for a 66-MiB
+  // CSV): the bound is a property of the Release program, checked by the plain suite.
+  WARN("peak-memory bound not checked under AddressSanitizer (scripts/asan.sh)");
+#else
   CHECK(peak_bytes < 1.6 * text_bytes);
+#endif
   fs::remove_all(dir);
 }
 
