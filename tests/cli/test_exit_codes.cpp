@@ -95,7 +95,9 @@ TEST_CASE("out of memory is exit 3 with a clear message", "[cli][exit]") {
   const std::string args =
       "simulate cases/mc135.toml --condition cruise1 --config basic --maneuver aileron-step:1 "
       "--rate 1e6 --duration 1e4 --max-values 1e12";
-  const auto r = shell("ulimit -v 1048576 && exec \"$FQCHECK\" " + args + " 2>&1");
+  // (timeout: should the simulator ever stop allocating the record up front, this fails
+  // after 30 s instead of simulating 1e10 samples)
+  const auto r = shell("ulimit -v 1048576 && exec timeout 30 \"$FQCHECK\" " + args + " 2>&1");
   INFO(r.out);
   CHECK(r.status == 3);
   CHECK_THAT(r.out, Catch::StartsWith("fqcheck: error: out of memory"));
