@@ -43,8 +43,9 @@ void write_record(const std::string& path, double duration_s) {
   std::string buf;
   buf.reserve(1 << 20);
   buf += "# synthetic 1-hour flight-test record (bench_csv)\n";
-  buf += "time_s,beta_deg,p_deg_s,r_deg_s,phi_deg,psi_deg,ay_ft_s2,delta_a_deg,delta_r_deg,"
-         "delta_r_sas_deg,theta_deg,q_deg_s,nz_g\n";
+  buf +=
+      "time_s,beta_deg,p_deg_s,r_deg_s,phi_deg,psi_deg,ay_ft_s2,delta_a_deg,delta_r_deg,"
+      "delta_r_sas_deg,theta_deg,q_deg_s,nz_g\n";
   const double dt = 0.01;
   const auto n = static_cast<long>(duration_s / dt);
   unsigned noise_state = 12345;

@@ -14,8 +14,8 @@
 
 namespace {
 const fqcheck::criteria::Criteria& criteria() {
-  static const auto c =
-      fqcheck::criteria::load_criteria(std::string(FQCHECK_SOURCE_DIR) + "/criteria/mil-f-8785c.toml");
+  static const auto c = fqcheck::criteria::load_criteria(std::string(FQCHECK_SOURCE_DIR) +
+                                                         "/criteria/mil-f-8785c.toml");
   return c;
 }
 }  // namespace

@@ -64,8 +64,7 @@ void print_summary(const evaluation::CheckResult& r) {
 int run_check(const CheckArgs& a) {
   // A path, or a shipped criteria file by name ("mil-f-8785c"): criteria/locate.hpp.
   const std::string criteria_file =
-      criteria::locate_criteria(a.criteria_file.empty() ? "mil-f-8785a" : a.criteria_file)
-          .string();
+      criteria::locate_criteria(a.criteria_file.empty() ? "mil-f-8785a" : a.criteria_file).string();
   const auto criteria = criteria::load_criteria(criteria_file);
 
   // Load every input before writing anything: a bad input leaves existing outputs intact.
@@ -91,7 +90,8 @@ int run_check(const CheckArgs& a) {
         std::string known;
         for (const auto& c : cases) {
           if (condition) {
-            for (const auto& x : c.conditions) known += (known.empty() ? "" : ", ") + x.condition.id;
+            for (const auto& x : c.conditions)
+              known += (known.empty() ? "" : ", ") + x.condition.id;
           } else {
             for (const auto& x : c.configurations) known += (known.empty() ? "" : ", ") + x.id;
           }

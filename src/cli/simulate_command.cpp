@@ -25,9 +25,9 @@ int run_simulate(const SimulateArgs& a) {
   // Where the metadata goes (docs/results-format.md section 5).
   const auto mode = report::parse_trace_metadata(a.metadata);
   if (!mode) {
-    throw InputError({"", 0, 0, "--metadata"},
-                     fmt::format("unknown metadata mode '{}' (sidecar, comments or none)",
-                                 a.metadata));
+    throw InputError(
+        {"", 0, 0, "--metadata"},
+        fmt::format("unknown metadata mode '{}' (sidecar, comments or none)", a.metadata));
   }
   const report::TraceMetadata metadata = *mode;
   const auto c = load_case(criteria::locate_case(a.case_file));

@@ -84,7 +84,9 @@ std::optional<SpeedRange> parse_speed_range(std::string_view s) {
   return std::nullopt;
 }
 
-bool is_flight_phase_code(std::string_view code) { return flight_phase_category(code).has_value(); }
+bool is_flight_phase_code(std::string_view code) {
+  return flight_phase_category(code).has_value();
+}
 
 std::optional<FlightPhaseCategory> flight_phase_category(std::string_view code) {
   for (const auto& [c, cat] : kFlightPhases) {

@@ -8,9 +8,9 @@
 #include <set>
 #include <sstream>
 
+#include "fqcheck/io/internal/toml_reader.hpp"
 #include "fqcheck/io/test_plan.hpp"
 #include "fqcheck/measure/metrics.hpp"
-#include "fqcheck/io/internal/toml_reader.hpp"
 
 namespace fqcheck::criteria {
 namespace {
@@ -376,9 +376,9 @@ DutchRollRule read_dutch_roll(const TableReader& r, const LoadState& st) {
     l.when = read_selector(row, st);
     l.min_damping_ratio = row.number("min_damping_ratio");
     if (!(l.min_damping_ratio >= 0.0 && l.min_damping_ratio < 1.0)) {
-      row.fail(*row.find("min_damping_ratio"), "min_damping_ratio",
-               fmt::format("a minimum damping ratio must lie in [0, 1), got {}",
-                           l.min_damping_ratio));
+      row.fail(
+          *row.find("min_damping_ratio"), "min_damping_ratio",
+          fmt::format("a minimum damping ratio must lie in [0, 1), got {}", l.min_damping_ratio));
     }
     l.min_damping_frequency_product_rad_s =
         row.optional_number("min_damping_frequency_product_rad_s");
@@ -392,9 +392,9 @@ DutchRollRule read_dutch_roll(const TableReader& r, const LoadState& st) {
     }
     l.min_natural_frequency_rad_s = row.number("min_natural_frequency_rad_s");
     if (!(l.min_natural_frequency_rad_s >= 0.0 && std::isfinite(l.min_natural_frequency_rad_s))) {
-      row.fail(*row.find("min_natural_frequency_rad_s"), "min_natural_frequency_rad_s",
-               fmt::format("must be a finite number >= 0 rad/s, got {}",
-                           l.min_natural_frequency_rad_s));
+      row.fail(
+          *row.find("min_natural_frequency_rad_s"), "min_natural_frequency_rad_s",
+          fmt::format("must be a finite number >= 0 rad/s, got {}", l.min_natural_frequency_rad_s));
     }
     l.source = row.optional_string("source").value_or("");
     d.limits.push_back(std::move(l));

@@ -227,9 +227,9 @@ ManeuverSpec size_for_airplane(const ManeuverSpec& spec, const modal::ModalAnaly
   ManeuverSpec out = spec;
   std::vector<std::string> chosen;
   auto refuse = [&](std::string_view key, const std::string& why) {
-    throw InputError({c.path, 0, 0, fmt::format("test_plan.{}.{}", spec.id, key)},
-                     fmt::format("condition '{}', configuration '{}': {}", condition_id,
-                                 configuration_id, why));
+    throw InputError(
+        {c.path, 0, 0, fmt::format("test_plan.{}.{}", spec.id, key)},
+        fmt::format("condition '{}', configuration '{}': {}", condition_id, configuration_id, why));
   };
   if (!std::isnan(spec.magnitude_fraction_of_travel)) {
     const bool aileron = control_axis(spec.kind) == ControlAxis::aileron;
@@ -304,9 +304,9 @@ const Waiver* find_waiver(const CaseFile& c, const criteria::Verdict& v,
 
 void check_waivers(const CaseFile& c, const criteria::Criteria& cr) {
   for (const auto& w : c.waivers) {
-    const bool known = std::any_of(cr.requirements.begin(), cr.requirements.end(), [&](const auto& q) {
-      return q.id == w.requirement || q.paragraph == w.requirement;
-    });
+    const bool known = std::any_of(
+        cr.requirements.begin(), cr.requirements.end(),
+        [&](const auto& q) { return q.id == w.requirement || q.paragraph == w.requirement; });
     if (!known) {
       std::string names;
       for (const auto& q : cr.requirements) names += (names.empty() ? "" : ", ") + q.paragraph;
@@ -352,8 +352,8 @@ CaseResult check_case(const CaseFile& c, const criteria::Criteria& cr, const Che
       //    first: they supply T_d, zeta_d, tau_R to the others).
       for (const auto& m : plan) {
         ManeuverResult mr;
-        mr.spec = record_for_modes(size_for_airplane(m, r.modes, c, cond.condition.id, cfg.id),
-                                   r.modes);
+        mr.spec =
+            record_for_modes(size_for_airplane(m, r.modes, c, cond.condition.id, cfg.id), r.modes);
         mr.simulation = simulate(system, mr.spec, opt.simulation);
         mr.timing = maneuver_timing(mr.spec, mr.simulation.input_removed_s);
         r.maneuvers.push_back(std::move(mr));
@@ -383,9 +383,10 @@ CaseResult check_case(const CaseFile& c, const criteria::Criteria& cr, const Che
       for (auto& v : r.verdicts) {
         if (const auto* w = find_waiver(c, v, cond.condition.id, cfg.id)) {
           v.waiver = *w;
-          v.notes.push_back(fmt::format("waived: {} ({}); the verdict stays {} and is left out "
-                                        "of the gate",
-                                        w->reason, w->reference, criteria::verdict_status_name(v.status)));
+          v.notes.push_back(
+              fmt::format("waived: {} ({}); the verdict stays {} and is left out "
+                          "of the gate",
+                          w->reason, w->reference, criteria::verdict_status_name(v.status)));
         }
       }
       cres.configurations.push_back(std::move(r));

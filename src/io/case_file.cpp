@@ -381,11 +381,11 @@ ConditionSpec read_condition(const Reader& rd, const toml::table& t, std::size_t
                           printable(fc.flight_phase)));
     }
     if (*phase_category != fc.category) {
-      rd.fail(*n, cctx + ".flight_phase",
-              fmt::format("flight phase {} belongs to Category {} (8785C 1.4), but the "
-                          "condition's category is {}",
-                          fc.flight_phase, category_name(*phase_category),
-                          category_name(fc.category)));
+      rd.fail(
+          *n, cctx + ".flight_phase",
+          fmt::format("flight phase {} belongs to Category {} (8785C 1.4), but the "
+                      "condition's category is {}",
+                      fc.flight_phase, category_name(*phase_category), category_name(fc.category)));
     }
   }
   if (const auto* n = t.get("speed_range")) {
@@ -415,11 +415,11 @@ ConditionSpec read_condition(const Reader& rd, const toml::table& t, std::size_t
   if (const auto* mn = t.get("mass")) {
     const std::string mctx = cctx + ".mass";
     const auto& m = rd.table(*mn, mctx);
-    rd.check_keys(m, mctx,
-                  {"density_slug_ft3", "dynamic_pressure_psf", "wing_area_ft2", "span_ft",
-                   "weight_lb", "ixx_body_slug_ft2", "izz_body_slug_ft2", "ixz_body_slug_ft2",
-                   "ixx_stability_slug_ft2", "izz_stability_slug_ft2", "ixz_stability_slug_ft2",
-                   "source"});
+    rd.check_keys(
+        m, mctx,
+        {"density_slug_ft3", "dynamic_pressure_psf", "wing_area_ft2", "span_ft", "weight_lb",
+         "ixx_body_slug_ft2", "izz_body_slug_ft2", "ixz_body_slug_ft2", "ixx_stability_slug_ft2",
+         "izz_stability_slug_ft2", "ixz_stability_slug_ft2", "source"});
     MassProperties mp;
     // Air: the density, or the dynamic pressure as many sources print it (rho = 2 q / U0^2).
     if (m.get("density_slug_ft3") && m.get("dynamic_pressure_psf")) {
@@ -444,8 +444,8 @@ ConditionSpec read_condition(const Reader& rd, const toml::table& t, std::size_t
     if (m.get("weight_lb")) mp.weight_lb = rd.require_positive(m, "weight_lb", mctx);
     // Inertias in body axes (rotated by alpha0 to stability axes) or in stability axes
     // (rotated back to body axes for body-axis unprimed derivatives).
-    const bool body = m.get("ixx_body_slug_ft2") || m.get("izz_body_slug_ft2") ||
-                      m.get("ixz_body_slug_ft2");
+    const bool body =
+        m.get("ixx_body_slug_ft2") || m.get("izz_body_slug_ft2") || m.get("ixz_body_slug_ft2");
     const bool stab = m.get("ixx_stability_slug_ft2") || m.get("izz_stability_slug_ft2") ||
                       m.get("ixz_stability_slug_ft2");
     if (body && stab) {
@@ -479,12 +479,14 @@ ConditionSpec read_condition(const Reader& rd, const toml::table& t, std::size_t
     if (!c.mass || !mn) rd.fail(t, cctx + ".mass", fmt::format("{} need a [mass] table", why));
     std::vector<std::string> missing;
     if (air_and_geometry) {
-      if (!(c.mass->density_slug_ft3 > 0.0)) missing.push_back("density_slug_ft3 or dynamic_pressure_psf");
+      if (!(c.mass->density_slug_ft3 > 0.0))
+        missing.push_back("density_slug_ft3 or dynamic_pressure_psf");
       if (!(c.mass->wing_area_ft2 > 0.0)) missing.push_back("wing_area_ft2");
       if (!(c.mass->span_ft > 0.0)) missing.push_back("span_ft");
       if (!(c.mass->weight_lb > 0.0)) missing.push_back("weight_lb");
     }
-    if (!c.stability_inertias) missing.push_back("inertias (ixx/izz[/ixz]_body_slug_ft2 or _stability_slug_ft2)");
+    if (!c.stability_inertias)
+      missing.push_back("inertias (ixx/izz[/ixz]_body_slug_ft2 or _stability_slug_ft2)");
     if (!missing.empty()) {
       std::string list;
       for (const auto& x : missing) list += (list.empty() ? "" : ", ") + x;

@@ -20,12 +20,11 @@ std::vector<ManeuverSpec> parse_test_plan(const toml::array& plan, const std::st
     const std::string path = fmt::format("{}[{}]", key, index++);
     const auto& t = reading::expect_table(node, file, path);
     auto reader = [&](const std::string& at) {
-      return reading::TableReader(
-          t, file, at,
-          {"id", "kind", "purpose", "magnitude_deg", "start_s", "hold_s", "second_hold_s",
-           "initial_bank_deg", "stop_bank_change_deg", "duration_s", "note",
-           "magnitude_fraction_of_travel", "hold_roll_time_constants",
-           "duration_dutch_roll_periods"});
+      return reading::TableReader(t, file, at,
+                                  {"id", "kind", "purpose", "magnitude_deg", "start_s", "hold_s",
+                                   "second_hold_s", "initial_bank_deg", "stop_bank_change_deg",
+                                   "duration_s", "note", "magnitude_fraction_of_travel",
+                                   "hold_roll_time_constants", "duration_dutch_roll_periods"});
     };
     // Keys are named by the entry's id ("test_plan.aileron_step_20.hold_s"), as case files
     // name conditions and configurations; by its index while the id itself is in question.
@@ -164,8 +163,8 @@ std::vector<ManeuverSpec> parse_test_plan(const toml::array& plan, const std::st
       m.duration_dutch_roll_periods = *periods;
     }
     // With a record sized by the Dutch roll, duration_s is the shortest record (optional).
-    const auto duration = periods ? r.optional_number("duration_s")
-                                  : std::optional<double>(r.number("duration_s"));
+    const auto duration =
+        periods ? r.optional_number("duration_s") : std::optional<double>(r.number("duration_s"));
     m.duration_s = duration ? finite("duration_s", *duration) : m.start_s;
     if (duration && !(m.duration_s > m.start_s)) {
       r.fail(*r.find("duration_s"), "duration_s", "must be greater than start_s");

@@ -38,6 +38,24 @@ SourceLocation location_of(const toml::node& n, const std::string& file, std::st
                         static_cast<long>(src.begin.column), std::move(key)};
 }
 
+std::string element_path(std::string_view array_key, const toml::table& element,
+                         std::size_t index, std::string_view key_field) {
+  const auto* id = element.get_as<std::string>(key_field);
+  if (id == nullptr || id->get().empty()) return fmt::format("{}[{}]", array_key, index);
+  const std::string& s = id->get();
+  const bool bare = std::all_of(s.begin(), s.end(), [](char c) {
+    return (c >= 'A' && c <= 'Z') || (c >= 'a' && c <= 'z') || (c >= '0' && c <= '9') ||
+           c == '_' || c == '-';
+  });
+  if (bare) return fmt::format("{}.{}", array_key, s);
+  std::string quoted;
+  for (char c : s) {
+    if (c == '"' || c == '\\') quoted += '\\';
+    quoted += c;
+  }
+  return fmt::format("{}.\"{}\"", array_key, quoted);
+}
+
 TableReader::TableReader(const toml::table& table, std::string file, std::string path,
                          std::initializer_list<std::string_view> allowed)
     : table_(table), file_(std::move(file)), path_(std::move(path)) {

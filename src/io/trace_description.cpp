@@ -1,11 +1,11 @@
 #include "fqcheck/io/trace_description.hpp"
 
 #include <fmt/format.h>
+#include <toml++/toml.h>
 
 #include <cmath>
 #include <fstream>
 #include <sstream>
-#include <toml++/toml.h>
 
 #include "fqcheck/core/units.hpp"
 
@@ -13,14 +13,14 @@ namespace fqcheck::io {
 namespace {
 
 SourceLocation at(const std::string& file, const toml::source_region& r, std::string key) {
-  return {file, static_cast<long>(r.begin.line), static_cast<long>(r.begin.column),
-          std::move(key)};
+  return {file, static_cast<long>(r.begin.line), static_cast<long>(r.begin.column), std::move(key)};
 }
 
 struct Ctx {
   std::string file;
 
-  [[noreturn]] void fail(const toml::node& n, const std::string& key, const std::string& msg) const {
+  [[noreturn]] void fail(const toml::node& n, const std::string& key,
+                         const std::string& msg) const {
     throw InputError(at(file, n.source(), key), msg);
   }
 
@@ -32,8 +32,7 @@ struct Ctx {
       if (!ok) {
         std::string list;
         for (auto a : allowed) list += (list.empty() ? "" : ", ") + std::string(a);
-        fail(v, prefix + std::string(k.str()),
-             fmt::format("unknown key (allowed: {})", list));
+        fail(v, prefix + std::string(k.str()), fmt::format("unknown key (allowed: {})", list));
       }
     }
   }
@@ -72,8 +71,8 @@ struct Ctx {
     return n->as_table();
   }
 
-  SignConvention convention(const toml::table& t, std::string_view key,
-                            const std::string& prefix, SignConvention dflt) const {
+  SignConvention convention(const toml::table& t, std::string_view key, const std::string& prefix,
+                            SignConvention dflt) const {
     auto s = string(t, key, prefix);
     if (!s) return dflt;
     if (*s == "thesis") return SignConvention::thesis;
@@ -106,7 +105,9 @@ std::string canonical_list() {
   return list;
 }
 
-bool is_control(std::string_view channel) { return channel.starts_with("delta_"); }
+bool is_control(std::string_view channel) {
+  return channel.starts_with("delta_");
+}
 
 }  // namespace
 
@@ -116,16 +117,11 @@ std::string_view sign_convention_name(SignConvention c) {
 
 const std::vector<std::pair<std::string_view, std::string_view>>& canonical_channel_units() {
   static const std::vector<std::pair<std::string_view, std::string_view>> kUnits{
-      {channels::sideslip, "deg"},
-      {channels::roll_rate, "deg/s"},
-      {channels::yaw_rate, "deg/s"},
-      {channels::bank, "deg"},
-      {channels::heading, "deg"},
-      {channels::lateral_acceleration, "ft/s^2"},
-      {channels::aileron, "deg"},
-      {channels::rudder, "deg"},
-      {channels::rudder_pilot, "deg"},
-      {channels::rudder_augmentation, "deg"},
+      {channels::sideslip, "deg"},     {channels::roll_rate, "deg/s"},
+      {channels::yaw_rate, "deg/s"},   {channels::bank, "deg"},
+      {channels::heading, "deg"},      {channels::lateral_acceleration, "ft/s^2"},
+      {channels::aileron, "deg"},      {channels::rudder, "deg"},
+      {channels::rudder_pilot, "deg"}, {channels::rudder_augmentation, "deg"},
   };
   return kUnits;
 }
@@ -140,9 +136,9 @@ TraceDescription parse_trace_description(std::string_view toml_text, std::string
   }
   TraceDescription d;
   d.source = ctx.file;
-  ctx.only_keys(root, "",
-                {"file", "time", "conventions", "channels", "segments", "metadata",
-                 "keep_unmapped"});
+  ctx.only_keys(
+      root, "",
+      {"file", "time", "conventions", "channels", "segments", "metadata", "keep_unmapped"});
   if (auto f = ctx.string(root, "file", "")) d.data_file = std::filesystem::path(*f);
   d.keep_unmapped = ctx.boolean(root, "keep_unmapped", "").value_or(false);
 
@@ -192,8 +188,8 @@ TraceDescription parse_trace_description(std::string_view toml_text, std::string
         const auto want = lookup_unit(*canon)->dimension;
         if (dim != want) {
           ctx.fail(*c.get("unit"), prefix + "unit",
-                   fmt::format("'{}' is a {} unit; {} needs {} ({})", *m.unit,
-                               dimension_name(dim), name, dimension_name(want), *canon));
+                   fmt::format("'{}' is a {} unit; {} needs {} ({})", *m.unit, dimension_name(dim),
+                               name, dimension_name(want), *canon));
         }
       }
       m.scale = ctx.number(c, "scale", prefix).value_or(1.0);
@@ -216,7 +212,8 @@ TraceDescription parse_trace_description(std::string_view toml_text, std::string
   }
 
   if (const auto* n = root.get("segments")) {
-    if (!n->is_array_of_tables()) ctx.fail(*n, "segments", "must be an array of tables [[segments]]");
+    if (!n->is_array_of_tables())
+      ctx.fail(*n, "segments", "must be an array of tables [[segments]]");
     std::size_t i = 0;
     for (const auto& e : *n->as_array()) {
       ++i;
@@ -301,9 +298,8 @@ ChannelMapOverride parse_channel_map_override(std::string_view text) {
     const auto want = o.channel == "time" ? Dimension::time
                                           : lookup_unit(*canonical_unit_of(o.channel))->dimension;
     if (dim != want) {
-      fail(eq + 1 + colon + 1,
-           fmt::format("'{}' is a {} unit; {} needs {}", *unit, dimension_name(dim), o.channel,
-                       dimension_name(want)));
+      fail(eq + 1 + colon + 1, fmt::format("'{}' is a {} unit; {} needs {}", *unit,
+                                           dimension_name(dim), o.channel, dimension_name(want)));
     }
     o.unit = *unit;
     rest = rest.substr(0, colon);
@@ -410,13 +406,14 @@ Trace apply_trace_description(CsvTable table, const TraceDescription& d) {
     const auto k = find_index(m.column);
     if (!k) {
       if (m.optional) continue;
-      throw InputError(place(m.where), fmt::format("required channel {}: column '{}' not found in {} "
-                                            "(columns: {})",
-                                            m.channel, m.column, table.source, columns_list()));
+      throw InputError(place(m.where),
+                       fmt::format("required channel {}: column '{}' not found in {} "
+                                   "(columns: {})",
+                                   m.channel, m.column, table.source, columns_list()));
     }
     if (used[*k] && *k != *tk) {
-      throw InputError(place(m.where), fmt::format("column '{}' is already mapped to another channel",
-                                            m.column));
+      throw InputError(place(m.where),
+                       fmt::format("column '{}' is already mapped to another channel", m.column));
     }
     if (*k == *tk) {
       throw InputError(place(m.where), fmt::format("column '{}' is the time column", m.column));
@@ -426,15 +423,17 @@ Trace apply_trace_description(CsvTable table, const TraceDescription& d) {
     const auto canon = std::string(*canonical_unit_of(m.channel));
     const auto unit = resolve_unit(col, m.unit, place(m.where));
     if (!unit) {
-      throw InputError(place(m.where), fmt::format("no unit for column '{}' of {}: give `unit` in the "
-                                            "description, a header unit (e.g. {}_deg) or --map",
-                                            col.header, table.source, col.name));
+      throw InputError(place(m.where),
+                       fmt::format("no unit for column '{}' of {}: give `unit` in the "
+                                   "description, a header unit (e.g. {}_deg) or --map",
+                                   col.header, table.source, col.name));
     }
     const auto factor = conversion_factor(*unit, canon);
     if (!factor) {
-      throw InputError(place(m.where), fmt::format("column '{}' is in '{}', which cannot be converted to "
-                                            "{} for channel {}",
-                                            col.header, *unit, canon, m.channel));
+      throw InputError(place(m.where),
+                       fmt::format("column '{}' is in '{}', which cannot be converted to "
+                                   "{} for channel {}",
+                                   col.header, *unit, canon, m.channel));
     }
     double convention_sign = 1.0;
     if (m.channel == channels::aileron) {
@@ -467,9 +466,9 @@ Trace apply_trace_description(CsvTable table, const TraceDescription& d) {
       auto& col = table.columns[k];
       for (const auto& c : out) {
         if (c.name == col.name) {
-          throw InputError({table.source, table.header_line, col.header_column, col.header},
-                           fmt::format("unmapped column '{}' clashes with channel {}", col.header,
-                                       c.name));
+          throw InputError(
+              {table.source, table.header_line, col.header_column, col.header},
+              fmt::format("unmapped column '{}' clashes with channel {}", col.header, c.name));
         }
       }
       out.push_back({col.name, col.unit, std::move(col.values)});

@@ -48,7 +48,8 @@ std::string format_modal_table(const std::vector<ConfigurationModal>& results) {
   for (const auto& r : results) {
     out += fmt::format("== {} / {}\n", r.condition, r.configuration);
     out += fmt::format("  {:<26} {:>22} {:>9} {:>10} {:>10} {:>10} {:>10}\n", "mode",
-                       "eigenvalue (1/s)", "zeta", "omega_n (rad/s)", "tau (s)", "T_1/2 (s)", "T_2 (s)");
+                       "eigenvalue (1/s)", "zeta", "omega_n (rad/s)", "tau (s)", "T_1/2 (s)",
+                       "T_2 (s)");
     for (const auto& m : r.analysis.modes) {
       const auto ev = m.oscillatory ? fmt::format("{:.5g} +- j{:.5g}", m.real_part_per_s,
                                                   m.imaginary_part_rad_s)

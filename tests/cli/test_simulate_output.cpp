@@ -260,7 +260,8 @@ TEST_CASE("simulate flies a case's plan entry sized to the airplane as check doe
   const auto csv = dir / "pulse.csv";
   const auto r = run_fqcheck(
       "simulate cases/navion.toml --condition cruise --config basic --maneuver aileron_pulse_2 "
-      "--csv " + q(csv));
+      "--csv " +
+      q(csv));
   INFO(r.out);
   REQUIRE(r.status == 0);
   const auto trace = fqcheck::io::read_trace_csv_file(csv);

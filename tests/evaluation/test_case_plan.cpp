@@ -139,8 +139,7 @@ TEST_CASE("bad case test plans are refused with a located message", "[evaluation
   }
 }
 
-TEST_CASE("plan entries sized to the airplane use its travel and its modes",
-          "[evaluation][plan]") {
+TEST_CASE("plan entries sized to the airplane use its travel and its modes", "[evaluation][plan]") {
   const auto c = navion(R"(
 [[test_plan]]
 id = "pulse"
@@ -218,7 +217,8 @@ duration_s = 40.0
 
   const auto pos = text.find("id = \"fc5\"");
   REQUIRE(pos != std::string::npos);
-  text.insert(text.find("category = \"B\"\n", pos) + 15, "speed_range = \"M\"\nflight_phase = \"CR\"\n");
+  text.insert(text.find("category = \"B\"\n", pos) + 15,
+              "speed_range = \"M\"\nflight_phase = \"CR\"\n");
   const auto c = only(plan);
   CHECK(c.conditions.front().condition.speed_range == SpeedRange::M);
   CHECK(c.conditions.front().condition.flight_phase == "CR");
@@ -227,12 +227,14 @@ duration_s = 40.0
   REQUIRE(v);
   CHECK(v->status != criteria::VerdictStatus::indeterminate);
   bool noted_row = false;  // Table IXf, Class III Category B speed range M: 30 deg in 2.0 s
-  for (const auto& n : v->notes) noted_row = noted_row || n.find("30 deg in 2 s") != std::string::npos;
+  for (const auto& n : v->notes)
+    noted_row = noted_row || n.find("30 deg in 2 s") != std::string::npos;
   CHECK(noted_row);
 
   // A phase of another Category is refused where it is written.
   std::string bad = read_text(data_path("airplanes/b747.toml"));
-  bad.insert(bad.find("category = \"B\"\n", bad.find("id = \"fc5\"")) + 15, "flight_phase = \"PA\"\n");
+  bad.insert(bad.find("category = \"B\"\n", bad.find("id = \"fc5\"")) + 15,
+             "flight_phase = \"PA\"\n");
   try {
     (void)parse_case(bad, "b747.toml");
     FAIL("accepted");

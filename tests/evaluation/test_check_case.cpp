@@ -39,8 +39,7 @@ TEST_CASE("maneuver timing follows the documented rules", "[evaluation]") {
   CHECK(maneuver_timing(step, 4.38).input_end_s == 4.38);     // stop rule fired
 }
 
-TEST_CASE("context values come from the configuration's doublet and pulse traces",
-          "[evaluation]") {
+TEST_CASE("context values come from the configuration's doublet and pulse traces", "[evaluation]") {
   auto c = load_case(source_path("cases/mc135.toml"));
   const auto cr = criteria::load_criteria(source_path("criteria/mil-f-8785a.toml"));
   c.conditions = {c.condition("cruise1")};
@@ -49,7 +48,8 @@ TEST_CASE("context values come from the configuration's doublet and pulse traces
     INFO(cfg.id);
     REQUIRE(cfg.context.dutch_roll_period_s);
     REQUIRE(cfg.context.roll_mode_time_constant_s);
-    CHECK_THAT(cfg.context.dutch_roll_period_s->source, Catch::StartsWith("trace: rudder_doublet_5"));
+    CHECK_THAT(cfg.context.dutch_roll_period_s->source,
+               Catch::StartsWith("trace: rudder_doublet_5"));
     CHECK_THAT(cfg.context.roll_mode_time_constant_s->source,
                Catch::StartsWith("trace: aileron_pulse_5"));
   }

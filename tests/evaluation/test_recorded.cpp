@@ -211,8 +211,9 @@ TEST_CASE("recorded purposes follow the documented rule", "[evaluation][recorded
   CHECK(recorded_purpose(ManeuverKind::aileron_doublet, 30, 10) == ManeuverPurpose::excitation);
 }
 
-TEST_CASE("doublet - aileron step and bank-and-release in one file: three maneuvers - each measured",
-          "[evaluation][recorded]") {
+TEST_CASE(
+    "doublet - aileron step and bank-and-release in one file: three maneuvers - each measured",
+    "[evaluation][recorded]") {
   const auto c = load_case(source_path("cases/mc135.toml"));
   const auto sys = build_system(c, "cruise1", "sas");
   Recording rec;

@@ -1,7 +1,4 @@
-#include "fqcheck/flighttest/conditioning.hpp"
-
 #include <catch2/catch.hpp>
-
 #include <chrono>
 #include <cmath>
 #include <limits>
@@ -9,6 +6,7 @@
 #include <string>
 
 #include "fqcheck/core/error.hpp"
+#include "fqcheck/flighttest/conditioning.hpp"
 
 using namespace fqcheck;
 using namespace fqcheck::flighttest;
@@ -123,13 +121,13 @@ TEST_CASE("conditioning: trim bias from the quiet data before the input", "[flig
   std::vector<double> beta(t.size()), phi(t.size()), da(t.size()), p(t.size());
   for (std::size_t i = 0; i < t.size(); ++i) {
     const double after = t[i] >= 6.0 ? t[i] - 6.0 : 0.0;
-    da[i] = 0.3 + (t[i] >= 6.0 ? 5.0 : 0.0);              // trim 0.3 deg, step 5 deg at 6 s
-    beta[i] = 0.7 + 0.2 * std::sin(1.3 * after);          // bias 0.7 deg
-    p[i] = -0.4 + 3.0 * (1.0 - std::exp(-after));         // bias -0.4 deg/s
-    phi[i] = 20.0;                                        // a state, never trimmed
+    da[i] = 0.3 + (t[i] >= 6.0 ? 5.0 : 0.0);       // trim 0.3 deg, step 5 deg at 6 s
+    beta[i] = 0.7 + 0.2 * std::sin(1.3 * after);   // bias 0.7 deg
+    p[i] = -0.4 + 3.0 * (1.0 - std::exp(-after));  // bias -0.4 deg/s
+    phi[i] = 20.0;                                 // a state, never trimmed
   }
-  const Trace trace(t, {{"beta", "deg", beta}, {"p", "deg/s", p}, {"phi", "deg", phi},
-                        {"delta_a", "deg", da}});
+  const Trace trace(
+      t, {{"beta", "deg", beta}, {"p", "deg/s", p}, {"phi", "deg", phi}, {"delta_a", "deg", da}});
   const auto w = initial_quiet_window(trace);
   REQUIRE(w);
   CHECK(w->end_s == Approx(6.0 - 0.5));
@@ -155,8 +153,8 @@ TEST_CASE("conditioning: trim bias from the quiet data before the input", "[flig
 
 TEST_CASE("conditioning: forward-backward Butterworth is zero phase", "[flighttest][cond]") {
   const double dt = 0.01, fc = 1.0;
-  const auto t = uniform_time(dt, 6001);  // 60 s
-  const std::size_t i0 = 1000, i1 = 5000;   // away from the ends
+  const auto t = uniform_time(dt, 6001);   // 60 s
+  const std::size_t i0 = 1000, i1 = 5000;  // away from the ends
   // Forward-backward: |H|^2 of the analogue Butterworth 1/(1 + (W/Wc)^4) at the bilinear-warped
   // frequency W = tan(pi f dt) (pre-warped so that W/Wc = 1 at fc exactly).
   auto expected = [&](double f) {

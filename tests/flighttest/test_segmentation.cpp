@@ -1,12 +1,10 @@
-#include "fqcheck/flighttest/segmentation.hpp"
-
 #include <catch2/catch.hpp>
-
 #include <cmath>
 #include <filesystem>
 #include <fstream>
 
 #include "fqcheck/flighttest/conditioning.hpp"
+#include "fqcheck/flighttest/segmentation.hpp"
 #include "fqcheck/io/csv.hpp"
 
 using namespace fqcheck;
@@ -38,10 +36,10 @@ double smoothstep(double x) {
 // shapes of plausible size. A series yaw damper moves the rudder by up to 0.8 deg throughout.
 Trace multi_maneuver_record() {
   const double dt = 0.02;
-  const std::vector<std::pair<double, double>> rudder{
-      {10.0, 0.0}, {10.2, 5.0}, {11.0, 5.0}, {11.4, -5.0}, {12.0, -5.0}, {12.2, 0.0}};
+  const std::vector<std::pair<double, double>> rudder{{10.0, 0.0},  {10.2, 5.0},  {11.0, 5.0},
+                                                      {11.4, -5.0}, {12.0, -5.0}, {12.2, 0.0}};
   const std::vector<std::pair<double, double>> aileron{
-      {50.0, 0.0}, {50.3, 4.0}, {55.0, 4.0}, {55.3, 0.0},              // step
+      {50.0, 0.0}, {50.3, 4.0},  {55.0, 4.0},  {55.3, 0.0},                             // step
       {80.0, 0.0}, {80.1, -3.0}, {81.5, -3.0}, {81.6, 3.0}, {83.0, 3.0}, {83.1, 0.0}};  // roll-in
   std::vector<double> t, beta, p, r, phi, da, dr, sas;
   const double tau_r = 0.8, p_ss = 6.0;
@@ -54,8 +52,8 @@ Trace multi_maneuver_record() {
     const double dr_pilot = pwl(rudder, x) + 0.5 * noise;
     const double a = x > 10.1 ? x - 10.1 : 0.0;
     const double b = x > 50.15 ? x - 50.15 : 0.0;
-    const double dutch = 2.0 * std::exp(-0.2 * a) * std::sin(1.3 * a) +
-                         0.4 * std::exp(-0.2 * b) * std::sin(1.3 * b);
+    const double dutch =
+        2.0 * std::exp(-0.2 * a) * std::sin(1.3 * a) + 0.4 * std::exp(-0.2 * b) * std::sin(1.3 * b);
     beta.push_back(dutch);
     r.push_back(-0.8 * dutch);
     const double s = 0.8 * std::sin(1.3 * x) * std::exp(-0.01 * x);  // yaw damper motion
@@ -65,7 +63,8 @@ Trace multi_maneuver_record() {
     double pp = 0.0, ph = 0.0;
     const double t_on = 50.15, t_off = 55.15;
     const double p_off = p_ss * (1.0 - std::exp(-(t_off - t_on) / tau_r));
-    const double phi_off = p_ss * ((t_off - t_on) - tau_r * (1.0 - std::exp(-(t_off - t_on) / tau_r)));
+    const double phi_off =
+        p_ss * ((t_off - t_on) - tau_r * (1.0 - std::exp(-(t_off - t_on) / tau_r)));
     const double phi_settled = phi_off + p_off * tau_r;
     if (x > t_on && x <= t_off) {
       pp = p_ss * (1.0 - std::exp(-(x - t_on) / tau_r));
@@ -85,13 +84,14 @@ Trace multi_maneuver_record() {
     p.push_back(pp);
     phi.push_back(ph);
   }
-  return Trace(t, {{"beta", "deg", beta},
-                   {"p", "deg/s", p},
-                   {"r", "deg/s", r},
-                   {"phi", "deg", phi},
-                   {"delta_a", "deg", da},
-                   {"delta_r", "deg", dr},
-                   {"delta_r_sas", "deg", sas}},
+  return Trace(t,
+               {{"beta", "deg", beta},
+                {"p", "deg/s", p},
+                {"r", "deg/s", r},
+                {"phi", "deg", phi},
+                {"delta_a", "deg", da},
+                {"delta_r", "deg", dr},
+                {"delta_r_sas", "deg", sas}},
                {{"case", "synthetic multi-maneuver record"}});
 }
 
@@ -176,18 +176,42 @@ TEST_CASE("segmentation: kinds and 8785C time origins - table-driven", "[flightt
   };
   const std::vector<Row> rows{
       // pulse: time zero at the middle (8785C [C-p81])
-      {"pulse", {{3.0, 0}, {3.2, 5}, {5.0, 5}, {5.2, 0}}, ManeuverKind::aileron_pulse, 5, 3.1, 5.1,
-       4.1, false},
+      {"pulse",
+       {{3.0, 0}, {3.2, 5}, {5.0, 5}, {5.2, 0}},
+       ManeuverKind::aileron_pulse,
+       5,
+       3.1,
+       5.1,
+       4.1,
+       false},
       // negative step held to the end of data
       {"held step", {{2.0, 0}, {2.4, -6}}, ManeuverKind::aileron_step, -6, 2.2, 20.0, 2.2, true},
       // a 3-s hold is a step, not a pulse (pulse_max_hold_s = 2.5)
-      {"removed step", {{2.0, 0}, {2.2, 2}, {5.0, 2}, {5.2, 0}}, ManeuverKind::aileron_step, 2,
-       2.1, 5.1, 2.1, false},
-      {"doublet", {{1.0, 0}, {1.1, -30}, {2.0, -30}, {2.2, 30}, {3.0, 30}, {3.1, 0}},
-       ManeuverKind::aileron_doublet, -30, 1.05, 3.05, 1.05, false},
+      {"removed step",
+       {{2.0, 0}, {2.2, 2}, {5.0, 2}, {5.2, 0}},
+       ManeuverKind::aileron_step,
+       2,
+       2.1,
+       5.1,
+       2.1,
+       false},
+      {"doublet",
+       {{1.0, 0}, {1.1, -30}, {2.0, -30}, {2.2, 30}, {3.0, 30}, {3.1, 0}},
+       ManeuverKind::aileron_doublet,
+       -30,
+       1.05,
+       3.05,
+       1.05,
+       false},
       // three lobes: reported, not classified
-      {"triplet", {{1.0, 0}, {1.1, 3}, {2.0, 3}, {2.1, -3}, {3.0, -3}, {3.1, 3}, {4.0, 3}, {4.1, 0}},
-       std::nullopt, 3, 1.05, 4.05, 1.05, false},
+      {"triplet",
+       {{1.0, 0}, {1.1, 3}, {2.0, 3}, {2.1, -3}, {3.0, -3}, {3.1, 3}, {4.0, 3}, {4.1, 0}},
+       std::nullopt,
+       3,
+       1.05,
+       4.05,
+       1.05,
+       false},
   };
   for (const auto& row : rows) {
     INFO(row.label);
@@ -227,17 +251,20 @@ TEST_CASE("segmentation: gaps - quiet records and bad data", "[flighttest][seg]"
   // A record that starts banked with controls free is a bank-and-release from its start.
   std::vector<double> phi(t.size()), zero(t.size(), 0.0);
   for (std::size_t i = 0; i < t.size(); ++i) phi[i] = 20.0 * std::exp(-t[i] / 30.0);
-  r = segment_maneuvers(Trace(t, {{"phi", "deg", phi}, {"p", "deg/s", zero}, {"delta_a", "deg", zero}}));
+  r = segment_maneuvers(
+      Trace(t, {{"phi", "deg", phi}, {"p", "deg/s", zero}, {"delta_a", "deg", zero}}));
   REQUIRE(r.segments.size() == 1);
   CHECK(r.segments[0].kind == ManeuverKind::bank_release);
   CHECK(r.segments[0].time_origin_s == 0.0);
   CHECK(r.segments[0].initial_bank_deg == 20.0);
   // Wings level and quiet: nothing.
-  CHECK(segment_maneuvers(Trace(t, {{"phi", "deg", zero}, {"delta_a", "deg", zero}})).segments.empty());
+  CHECK(segment_maneuvers(Trace(t, {{"phi", "deg", zero}, {"delta_a", "deg", zero}}))
+            .segments.empty());
   // Bad data: no throw, a note.
   CHECK(segment_maneuvers(Trace()).segments.empty());
   CHECK_FALSE(segment_maneuvers(Trace()).notes.empty());
-  CHECK(segment_maneuvers(Trace({0.0, 1.0, 0.5}, {{"delta_a", "deg", {0, 5, 5}}})).segments.empty());
+  CHECK(
+      segment_maneuvers(Trace({0.0, 1.0, 0.5}, {{"delta_a", "deg", {0, 5, 5}}})).segments.empty());
   CHECK_FALSE(segment_maneuvers(Trace(t, {{"phi", "deg", phi}})).notes.empty());  // no controls
   // Total rudder without the SAS channel: noted.
   const auto rr = segment_maneuvers(Trace(t, {{"delta_r", "deg", da}}));
@@ -245,8 +272,8 @@ TEST_CASE("segmentation: gaps - quiet records and bad data", "[flighttest][seg]"
 }
 
 TEST_CASE("segmentation: segments named in a trace description", "[flighttest][seg]") {
-  const auto trace = controls_only({{3.0, 0}, {3.2, 5}, {5.0, 5}, {5.2, 0}, {12.0, 0}, {12.4, -2}},
-                                   20.0);
+  const auto trace =
+      controls_only({{3.0, 0}, {3.2, 5}, {5.0, 5}, {5.2, 0}, {12.0, 0}, {12.4, -2}}, 20.0);
   std::vector<io::DescribedSegment> described(3);
   described[0].id = "pulse";
   described[0].kind = ManeuverKind::aileron_pulse;

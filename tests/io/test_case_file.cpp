@@ -1,8 +1,8 @@
 // Case files: the derivative forms agree with each other, and every kind of bad input is
 // rejected with one message naming file, line and key.
 #include <Eigen/Eigenvalues>
-#include <catch2/catch.hpp>
 #include <algorithm>
+#include <catch2/catch.hpp>
 #include <cmath>
 #include <complex>
 #include <fstream>
@@ -153,7 +153,8 @@ TEST_CASE("bad case files: one clear message naming file - line and key", "[io][
        "denominator: 301 coefficients: a block's transfer function is limited to order 20"},
       {"speed 1e-308", edit(good, "true_airspeed_ft_s = 726.5", "true_airspeed_ft_s = 1e-308"),
        "true_airspeed_ft_s: 1e-308 is outside the range [1, 10000]"},
-      {"flight path 90 deg", edit(good, "category = \"B\"", "category = \"B\"\nflight_path_angle_deg = 90"),
+      {"flight path 90 deg",
+       edit(good, "category = \"B\"", "category = \"B\"\nflight_path_angle_deg = 90"),
        "flight_path_angle_deg: 90 is outside the range [-60, 60]"},
       {"trim alpha 90 deg", edit(good, "trim_alpha_deg = 0.0", "trim_alpha_deg = 90"),
        "trim_alpha_deg: 90 is outside the range [-60, 60]"},
@@ -294,9 +295,10 @@ void same_roots(const CaseFile& a, const CaseFile& b, const std::string& cond, d
 }
 }  // namespace
 
-TEST_CASE("published data as printed: side force over airspeed - dynamic pressure - stability "
-          "inertias - sign conventions",
-          "[io][case]") {
+TEST_CASE(
+    "published data as printed: side force over airspeed - dynamic pressure - stability "
+    "inertias - sign conventions",
+    "[io][case]") {
   const std::string text = navion_text();
   const auto base = parse_case(text, "navion.toml");
   // Teper Table X-E prints Y_v = -0.2543 1/s and Y*_dr = 0.0708 1/s; the file holds them
@@ -369,10 +371,12 @@ TEST_CASE("incomplete or contradictory published-data keys are refused where wri
     std::string from, to, key, message;
   };
   const std::vector<Row> rows{
-      {"density_slug_ft3 = 0.002376033", "density_slug_ft3 = 0.002376033\ndynamic_pressure_psf = 36.8",
+      {"density_slug_ft3 = 0.002376033",
+       "density_slug_ft3 = 0.002376033\ndynamic_pressure_psf = 36.8",
        "condition.fc1_nondim.mass.dynamic_pressure_psf", "not both"},
       {"weight_lb = 2750.0\n", "", "condition.fc1_nondim.mass", "weight_lb"},
-      {"axes = \"stability\"\nprimed = true", "axes = \"stability\"\nside_force = \"per_v\"\nprimed = true",
+      {"axes = \"stability\"\nprimed = true",
+       "axes = \"stability\"\nside_force = \"per_v\"\nprimed = true",
        "condition.fc1_dimensional.derivatives.side_force", "unknown side-force form"},
       {"class = \"I\"\n", "class = \"I\"\naileron_positive = \"up\"\n", "aircraft.aileron_positive",
        "right_roll"},

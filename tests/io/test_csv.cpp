@@ -1,7 +1,4 @@
-#include "fqcheck/io/csv.hpp"
-
 #include <catch2/catch.hpp>
-
 #include <chrono>
 #include <cmath>
 #include <cstring>
@@ -10,6 +7,7 @@
 #include <streambuf>
 
 #include "fqcheck/core/error.hpp"
+#include "fqcheck/io/csv.hpp"
 
 using namespace fqcheck;
 using namespace fqcheck::io;
@@ -70,7 +68,8 @@ TEST_CASE("csv: header variants give the same table", "[io][csv]") {
       {"quotes", "\"time_s\",\"beta_deg\",\"p [deg/s]\"\n\"0\",1.25,\" 3 \"\n0.5,\"-2\",4.5\n"},
       {"crlf", "time_s,beta_deg,p_deg_s\r\n0,1.25,3\r\n0.5,-2,4.5\r\n"},
       {"comments and blanks",
-       "# recorded 2024\n\n# rig 3\ntime_s,beta_deg,p_deg_s\n0,1.25,3\n# mid comment\n\n0.5,-2,4.5"},
+       "# recorded 2024\n\n# rig 3\ntime_s,beta_deg,p_deg_s\n0,1.25,3\n# mid "
+       "comment\n\n0.5,-2,4.5"},
       {"bom", "\xEF\xBB\xBFtime_s,beta_deg,p_deg_s\n0,1.25,3\n0.5,-2,4.5\n"},
       {"blanks and plus", " time_s , beta_deg , p_deg_s \n 0 , +1.25 , 3\n0.5 ,-2, 4.5 \n"},
       {"trailing delimiter", "time_s,beta_deg,p_deg_s,\n0,1.25,3,\n0.5,-2,4.5,\n"},
@@ -115,9 +114,9 @@ TEST_CASE("csv: suffix tokens - longest first - unknown suffix means no unit", "
       "time_s,p_deg_s,ay_ft_s2,az_m_s2,n_g,delta_r_sas_deg,p_ocr_damaged,x_rad_s,flap_pct\n"
       "0,1,2,3,4,5,0,6,7\n");
   const std::vector<std::tuple<std::string, std::string, bool>> want{
-      {"time", "s", true},     {"p", "deg/s", true},          {"ay", "ft/s^2", true},
-      {"az", "m/s^2", true},   {"n", "g", true},              {"delta_r_sas", "deg", true},
-      {"p_ocr_damaged", "", false}, {"x", "rad/s", true},     {"flap", "%", true}};
+      {"time", "s", true},          {"p", "deg/s", true}, {"ay", "ft/s^2", true},
+      {"az", "m/s^2", true},        {"n", "g", true},     {"delta_r_sas", "deg", true},
+      {"p_ocr_damaged", "", false}, {"x", "rad/s", true}, {"flap", "%", true}};
   REQUIRE(t.columns.size() == want.size());
   for (std::size_t k = 0; k < want.size(); ++k) {
     INFO(k);
@@ -143,8 +142,9 @@ TEST_CASE("csv: missing values kept as NaN and counted", "[io][csv]") {
 
 TEST_CASE("csv: numbers are parsed exactly (shortest round trip)", "[io][csv]") {
   // Decimal strings whose nearest doubles are known independently of the parser.
-  const auto t = parse("time_s,x\n0,0.1\n1,1e-300\n2,-4.9406564584124654e-324\n3,1.7976931348623157e308\n"
-                       "4,0.30000000000000004\n");
+  const auto t = parse(
+      "time_s,x\n0,0.1\n1,1e-300\n2,-4.9406564584124654e-324\n3,1.7976931348623157e308\n"
+      "4,0.30000000000000004\n");
   const auto& x = t.columns[1].values;
   CHECK(x[0] == 0.1);
   CHECK(x[1] == 1e-300);
@@ -355,7 +355,8 @@ TEST_CASE("csv: odd but valid input", "[io][csv]") {
   CHECK(big.comments.front().size() == 700000);
   // Several escaped quoted fields on one line (regression: views into reallocated scratch
   // storage, found by fuzz_csv under ASan).
-  const auto esc = parse("time_s,\"a\"\"1\",\"b\"\"2\",\"c\"\"3\",\"d\"\"4\",\"e\"\"5\"\n0,1,2,3,4,5\n");
+  const auto esc =
+      parse("time_s,\"a\"\"1\",\"b\"\"2\",\"c\"\"3\",\"d\"\"4\",\"e\"\"5\"\n0,1,2,3,4,5\n");
   REQUIRE(esc.columns.size() == 6);
   CHECK(esc.columns[1].name == "a\"1");
   CHECK(esc.columns[5].name == "e\"5");

@@ -1,13 +1,11 @@
-#include "fqcheck/io/trace_description.hpp"
-
 #include <catch2/catch.hpp>
-
 #include <cmath>
 #include <fstream>
 #include <sstream>
 
 #include "fqcheck/core/error.hpp"
 #include "fqcheck/core/units.hpp"
+#include "fqcheck/io/trace_description.hpp"
 
 using namespace fqcheck;
 using namespace fqcheck::io;
@@ -46,11 +44,11 @@ TEST_CASE("trace description: the documented example maps - converts and flips",
   CHECK(t.values("beta")[1] == Approx(-0.002 * r2d).epsilon(1e-14));  // sign -1, rad -> deg
   CHECK(t.values("p")[1] == Approx(0.01 * r2d).epsilon(1e-14));
   CHECK(t.values("r")[1] == 0.1);
-  CHECK(t.values("phi")[2] == Approx(0.1).epsilon(1e-12));            // 0.6 - 0.5 offset
+  CHECK(t.values("phi")[2] == Approx(0.1).epsilon(1e-12));  // 0.6 - 0.5 offset
   CHECK(t.values("ay")[1] == Approx(0.01 * standard_gravity_ft_s2).epsilon(1e-14));
-  CHECK(t.values("delta_a")[1] == 1.0);   // -(0.5 x -2.0): standard aileron flipped
+  CHECK(t.values("delta_a")[1] == 1.0);  // -(0.5 x -2.0): standard aileron flipped
   CHECK(t.values("delta_a")[2] == 2.0);
-  CHECK(t.values("delta_r")[1] == 1.0);   // rudder never flipped
+  CHECK(t.values("delta_r")[1] == 1.0);  // rudder never flipped
   CHECK(t.values("delta_r_sas")[2] == 0.5);
   CHECK(std::isnan(t.values("beta")[2]));
   CHECK(t.metadata().at("missing.beta") == "1 values, first at line 6");
@@ -95,12 +93,12 @@ TEST_CASE("trace description: default description and --map overrides", "[io][de
   {
     const auto t = apply_trace_description(table_from(csv), d);
     CHECK(t.has("beta"));
-    CHECK(t.has("P"));   // unmapped, kept (no unit: dimensionless)
+    CHECK(t.has("P"));  // unmapped, kept (no unit: dimensionless)
     CHECK(t.has("extra"));
     CHECK_FALSE(t.has("p"));
   }
-  apply_channel_map_overrides(d, {parse_channel_map_override("p=P:rad/s"),
-                                  parse_channel_map_override("r=yaw:deg_s")});
+  apply_channel_map_overrides(
+      d, {parse_channel_map_override("p=P:rad/s"), parse_channel_map_override("r=yaw:deg_s")});
   const auto t = apply_trace_description(table_from(csv), d);
   CHECK(t.values("p")[1] == Approx(180.0 / 3.14159265358979323846).epsilon(1e-14));
   CHECK(t.values("r")[0] == 3.0);
@@ -218,7 +216,7 @@ TEST_CASE("trace description: data errors are located in the CSV", "[io][desc]")
   CHECK_THROWS_AS(parse_trace_description("[time]\nscale = -1\n", "d.toml"), InputError);
   CHECK_THROWS_AS(parse_trace_description("[channels.p]\ncolumn='P'\nsign = 2\n", "d.toml"),
                   InputError);
-  CHECK_THROWS_AS(parse_trace_description("[channels.p]\ncolumn='P'\nconvention='standard'\n",
-                                          "d.toml"),
-                  InputError);
+  CHECK_THROWS_AS(
+      parse_trace_description("[channels.p]\ncolumn='P'\nconvention='standard'\n", "d.toml"),
+      InputError);
 }

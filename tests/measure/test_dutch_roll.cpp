@@ -206,8 +206,7 @@ TEST_CASE("dutch roll failure paths", "[dutch_roll]") {
   }
 }
 
-TEST_CASE("peak-to-peak swings cancel a slowly varying offset that biases eq 3-1",
-          "[dutch_roll]") {
+TEST_CASE("peak-to-peak swings cancel a slowly varying offset that biases eq 3-1", "[dutch_roll]") {
   // x = e^{-sigma t} cos(omega_d t) + offset e^{-t/100}: the spiral-like residue of a
   // fourth-order response. Half-cycle deviations about zero alternate in error; the swings
   // do not (to first order in the offset's slope).

@@ -3,8 +3,8 @@
 #include <cmath>
 #include <limits>
 
-#include "fqcheck/modal/root_locus.hpp"
 #include "fqcheck/modal/modal_analysis.hpp"
+#include "fqcheck/modal/root_locus.hpp"
 #include "fqcheck/modal/transfer_function.hpp"
 #include "mc135_test_airframe.hpp"
 #include "yaw_damper_test_loop.hpp"
@@ -249,10 +249,12 @@ TEST_CASE("closed-loop roots of D + K N equal the eigenvalues of the closed-loop
   // Two independent routes: polynomial factors + companion roots here, block state space +
   // Hessenberg/QR eigenvalues in analyze_modes. The state space keeps the heading root s = 0
   // that the locus polynomial cancels.
-  for (const auto& d : {mc135_test::cruise1(), mc135_test::cruise2(), mc135_test::power_approach()}) {
+  for (const auto& d :
+       {mc135_test::cruise1(), mc135_test::cruise2(), mc135_test::power_approach()}) {
     const YawDamperLoop yd = yaw_damper_loop(d);
     for (double kf : {0.1, 0.219, 0.322, 1.0}) {
-      const std::vector<Complex> roots = closed_loop_roots(yd.loop, kf * yd.gain_per_unit_flap_switch);
+      const std::vector<Complex> roots =
+          closed_loop_roots(yd.loop, kf * yd.gain_per_unit_flap_switch);
       const ModalAnalysis modes = analyze_modes(mc135_test::yaw_damper_closed_loop(d, kf));
       std::size_t compared = 0;
       for (const Mode& m : modes.modes) {

@@ -35,7 +35,7 @@ struct CheckArgs {
   std::vector<std::string> case_files;
   std::string criteria_file;
   std::optional<std::string> out_dir, json_file, junit_file;
-  std::vector<std::string> gate;  // configuration ids; empty = all
+  std::vector<std::string> gate;                        // configuration ids; empty = all
   std::vector<std::string> conditions, configurations;  // scope; empty = all
   bool gate_on_disagreement =
       false;  // a gated verdict whose reading disagrees with the model fails

@@ -7,9 +7,10 @@
 // Grading context per condition: the aircraft's Class, the condition's Flight Phase
 // Category, flight phase and speed range (case file), the Level asked for. Plan entries sized
 // to the airplane are resolved per configuration (size_for_airplane); waivers of the case
-// are attached to their verdicts (Verdict::waiver) and left out of the gate. T_d, zeta_d and tau_R for the maneuvers that need them come
-// from the configuration's rudder-doublet and aileron-pulse traces (evaluation/trace_metrics.hpp),
-// else from the eigenvalues; |phi/beta|_d from the eigenvector of the Dutch-roll mode.
+// are attached to their verdicts (Verdict::waiver) and left out of the gate. T_d, zeta_d and tau_R
+// for the maneuvers that need them come from the configuration's rudder-doublet and aileron-pulse
+// traces (evaluation/trace_metrics.hpp), else from the eigenvalues; |phi/beta|_d from the
+// eigenvector of the Dutch-roll mode.
 #include <functional>
 #include <memory>
 #include <optional>

@@ -51,16 +51,16 @@
 namespace fqcheck::flighttest {
 
 struct InputLobe {
-  double level_deg = 0.0;      // signed commanded deviation from the baseline
-  double rise_50_s = 0.0;      // 50 % crossing into the lobe
-  double fall_50_s = 0.0;      // 50 % crossing out of it (last sample when held)
+  double level_deg = 0.0;  // signed commanded deviation from the baseline
+  double rise_50_s = 0.0;  // 50 % crossing into the lobe
+  double fall_50_s = 0.0;  // 50 % crossing out of it (last sample when held)
 };
 
 struct Segment {
-  std::string id;                          // "1", "2", ... in time order
-  std::optional<ManeuverKind> kind;        // unset = unclassified input
+  std::string id;                    // "1", "2", ... in time order
+  std::optional<ManeuverKind> kind;  // unset = unclassified input
   ControlAxis axis = ControlAxis::none;
-  std::string control_channel;             // "delta_a", "delta_r_pilot", "delta_r - delta_r_sas"
+  std::string control_channel;  // "delta_a", "delta_r_pilot", "delta_r - delta_r_sas"
   double magnitude_deg = std::numeric_limits<double>::quiet_NaN();  // signed; NaN for release
   double baseline_deg = std::numeric_limits<double>::quiet_NaN();   // control trim
   std::vector<InputLobe> lobes;
@@ -68,13 +68,13 @@ struct Segment {
   double input_start_s = std::numeric_limits<double>::quiet_NaN();     // 50 % rise
   double input_end_s = std::numeric_limits<double>::quiet_NaN();       // 50 % fall / last sample
   bool held_to_end = false;
-  double time_origin_s = std::numeric_limits<double>::quiet_NaN();     // 8785C time zero
-  double window_end_s = std::numeric_limits<double>::quiet_NaN();      // next input / end of data
+  double time_origin_s = std::numeric_limits<double>::quiet_NaN();  // 8785C time zero
+  double window_end_s = std::numeric_limits<double>::quiet_NaN();   // next input / end of data
   double trim_start_s = std::numeric_limits<double>::quiet_NaN();
   double trim_end_s = std::numeric_limits<double>::quiet_NaN();
   double initial_bank_deg = std::numeric_limits<double>::quiet_NaN();  // phi at input start
   bool usable = true;
-  std::string reason;                      // why not usable
+  std::string reason;  // why not usable
   std::vector<std::string> notes;
 };
 
@@ -88,12 +88,12 @@ struct SegmentationOptions {
   double bank_release_max_roll_rate_deg_s = 2.0;
   double trim_length_s = 5.0;
   double trim_margin_s = 0.5;
-  std::vector<DataGap> gaps;               // from ConditioningReport::sampling.gaps
+  std::vector<DataGap> gaps;  // from ConditioningReport::sampling.gaps
 };
 
 struct SegmentationResult {
-  std::vector<Segment> segments;           // maneuvers in time order
-  std::vector<Segment> roll_in_inputs;     // inputs that set up a bank-and-release
+  std::vector<Segment> segments;        // maneuvers in time order
+  std::vector<Segment> roll_in_inputs;  // inputs that set up a bank-and-release
   std::vector<std::string> notes;
 };
 

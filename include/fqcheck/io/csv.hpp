@@ -62,20 +62,20 @@
 namespace fqcheck::io {
 
 struct CsvColumn {
-  std::string name;          // header name with the unit part removed, e.g. "beta"
-  std::string header;        // the header text as written, e.g. "beta_deg"
-  std::string unit;          // core/units.hpp spelling, "" when none given
+  std::string name;    // header name with the unit part removed, e.g. "beta"
+  std::string header;  // the header text as written, e.g. "beta_deg"
+  std::string unit;    // core/units.hpp spelling, "" when none given
   bool unit_given = false;
-  long header_column = 1;    // 1-based byte column of the name in the header line
+  long header_column = 1;  // 1-based byte column of the name in the header line
   std::vector<double> values;
   std::size_t missing_count = 0;  // NaN / empty / NA fields
   long first_missing_line = 0;    // 0 when none
 };
 
 struct CsvTable {
-  std::string source;   // file name used in messages
+  std::string source;  // file name used in messages
   char delimiter = ',';
-  bool unit_row = false;        // units came from a second header row
+  bool unit_row = false;  // units came from a second header row
   long header_line = 0;
   long first_data_line = 0;
   long last_line = 0;
@@ -87,9 +87,9 @@ struct CsvTable {
 };
 
 struct CsvReadOptions {
-  std::string source_name;                     // for messages; "<stream>" when empty
+  std::string source_name;  // for messages; "<stream>" when empty
   std::size_t max_line_bytes = std::size_t{1} << 20;
-  std::size_t size_hint_bytes = 0;             // expected input size, for reservation
+  std::size_t size_hint_bytes = 0;  // expected input size, for reservation
   // Names recognised as the time column (after unit removal), compared case-insensitively.
   // Empty: no column is checked as time.
   std::vector<std::string> time_column_names = {"time", "t"};

@@ -16,7 +16,8 @@
 //   note = "..."                  # which choices the thesis leaves open, and the one made
 //
 // Errors are fqcheck::InputError naming file:line:column and the key
-// ("test_plan.aileron_step_20.hold_s"; "test_plan[3].id" while the id itself is in question). Ids follow io::is_safe_id.
+// ("test_plan.aileron_step_20.hold_s"; "test_plan[3].id" while the id itself is in question). Ids
+// follow io::is_safe_id.
 #include <toml++/toml.h>
 
 #include <string>

@@ -48,26 +48,26 @@ enum class SignConvention { thesis, standard };
 std::string_view sign_convention_name(SignConvention c);  // "thesis" / "standard"
 
 struct ChannelMapping {
-  std::string channel;               // canonical name, e.g. "beta"
-  std::string column;                // CSV column (name without unit, or full header text)
-  std::optional<std::string> unit;   // unit of raw x scale + offset; else the CSV header's
+  std::string channel;              // canonical name, e.g. "beta"
+  std::string column;               // CSV column (name without unit, or full header text)
+  std::optional<std::string> unit;  // unit of raw x scale + offset; else the CSV header's
   double scale = 1.0;
   double offset = 0.0;
   int sign = 1;
   std::optional<SignConvention> convention;  // controls only; default from [conventions]
   bool optional = false;
-  SourceLocation where;              // of the [channels.X] table (or "--map")
+  SourceLocation where;  // of the [channels.X] table (or "--map")
 };
 
 struct TimeMapping {
   std::string column = "time";
-  std::optional<std::string> unit;   // else the CSV header's, else s
-  double scale = 1.0;                // > 0
+  std::optional<std::string> unit;  // else the CSV header's, else s
+  double scale = 1.0;               // > 0
   SourceLocation where;
 };
 
 struct DescribedSegment {
-  std::string id;                    // "segment 1" when not given
+  std::string id;  // "segment 1" when not given
   ManeuverKind kind = ManeuverKind::rudder_doublet;
   double start_s = 0.0;
   double end_s = std::numeric_limits<double>::infinity();
@@ -76,7 +76,7 @@ struct DescribedSegment {
 };
 
 struct TraceDescription {
-  std::string source;                          // description file, for messages
+  std::string source;                              // description file, for messages
   std::optional<std::filesystem::path> data_file;  // resolved against the description's folder
   TimeMapping time;
   SignConvention aileron_convention = SignConvention::thesis;

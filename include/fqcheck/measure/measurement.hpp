@@ -19,7 +19,7 @@ std::string_view status_name(Status s);  // "measured" / "indeterminate"
 
 // A point of the trace used by the measurement: a peak, a crossing, a sample, a time origin.
 struct TracePoint {
-  std::string role;     // "peak 1", "valley 2", "T0", "T1 (36.8 %)", "input end", ...
+  std::string role;  // "peak 1", "valley 2", "T0", "T1 (36.8 %)", "input end", ...
   double time_s = 0.0;
   double value = 0.0;   // in the unit of `channel`
   std::string channel;  // channel the value belongs to
@@ -28,28 +28,29 @@ struct TracePoint {
 // A small table kept for provenance (e.g. every successive peak pair of a TPR evaluation).
 struct ProvenanceTable {
   std::string name;
-  std::vector<std::string> columns;     // column names carry units, e.g. "t1_s"
+  std::vector<std::string> columns;  // column names carry units, e.g. "t1_s"
   std::vector<std::vector<double>> rows;
 };
 
 struct Provenance {
-  std::string definition;   // the formula/definition used, in words
-  std::string source;       // thesis equation/figure and MIL-F-8785C paragraph
-  std::string channel;      // main channel measured
+  std::string definition;  // the formula/definition used, in words
+  std::string source;      // thesis equation/figure and MIL-F-8785C paragraph
+  std::string channel;     // main channel measured
   double window_start_s = std::numeric_limits<double>::quiet_NaN();
   double window_end_s = std::numeric_limits<double>::quiet_NaN();
   std::vector<TracePoint> points;
-  std::vector<std::pair<std::string, double>> parameters;  // options/intermediates, named with units
+  std::vector<std::pair<std::string, double>>
+      parameters;  // options/intermediates, named with units
   std::vector<ProvenanceTable> tables;
   std::vector<std::string> notes;  // flags and choices, e.g. "p at input removal taken as minimum"
 };
 
 struct Measurement {
-  std::string metric;   // metric id (measure/metrics.hpp), e.g. "dutch_roll_damping_ratio"
+  std::string metric;  // metric id (measure/metrics.hpp), e.g. "dutch_roll_damping_ratio"
   Status status = Status::indeterminate;
   double value = std::numeric_limits<double>::quiet_NaN();
-  std::string unit;     // "1", "rad/s", "s", "deg", "%", ...
-  std::string reason;   // why indeterminate; empty when measured
+  std::string unit;    // "1", "rad/s", "s", "deg", "%", ...
+  std::string reason;  // why indeterminate; empty when measured
   Provenance provenance;
 
   bool ok() const noexcept { return status == Status::measured; }

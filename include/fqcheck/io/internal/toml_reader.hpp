@@ -1,7 +1,7 @@
 #pragma once
-// Internal helper of the io area, used by every TOML reader of fqcheck (criteria files, test plans, case files): strict reading of a TOML
-// table (every key known, every value of the right type), errors as fqcheck::InputError with
-// file:line:column and the dotted key.
+// Internal helper of the io area, used by every TOML reader of fqcheck (criteria files, test plans,
+// case files): strict reading of a TOML table (every key known, every value of the right type),
+// errors as fqcheck::InputError with file:line:column and the dotted key.
 #include <toml++/toml.h>
 
 #include <initializer_list>
@@ -51,6 +51,14 @@ class TableReader {
   std::string file_;
   std::string path_;
 };
+
+// The key path of element `index` of the array of tables `array_key` (one style for every
+// file kind: elements are named by their ids, not their positions):
+//   condition.cruise          the element has a string `key_field` that is a bare TOML key
+//   requirement."3.3.1.1"     the id needs quoting (dots, spaces)
+//   condition[2]              no usable id (missing, not a string, empty)
+std::string element_path(std::string_view array_key, const toml::table& element,
+                         std::size_t index, std::string_view key_field = "id");
 
 // A node that must be a table (an element of an array of tables, an inline table).
 const toml::table& expect_table(const toml::node& n, const std::string& file,
