@@ -128,3 +128,31 @@ if(Python3_Interpreter_FOUND)
            COMMAND ${Python3_EXECUTABLE} ${PROJECT_SOURCE_DIR}/scripts/check-layering.py
                    ${PROJECT_SOURCE_DIR})
 endif()
+
+# Recorded corpus (issue 11, docs/recorded-corpus.md): fqcheck analyze on the recorded-style
+# files of tests/data/recorded-corpus/, each reading scored against the airplane's modes
+# (zeta_d 10 %, omega_nd 3 %, tau_R 10 %). The bound is the number of readings that are WRONG
+# WITHOUT A WARNING today (2 of 29, measured 2026-12-15 after the issue-11 work; 10 when the
+# corpus was made); it must only go down, to 0 (the issue's acceptance). Lower it whenever the
+# count falls; never raise it to make the test pass.
+if(Python3_Interpreter_FOUND)
+  add_test(NAME "recorded corpus: readings wrong without a warning at most the current bound"
+           COMMAND ${Python3_EXECUTABLE} ${PROJECT_SOURCE_DIR}/scripts/score-recorded-corpus.py
+                   --fqcheck $<TARGET_FILE:fqcheck>
+                   --corpus ${PROJECT_SOURCE_DIR}/tests/data/recorded-corpus
+                   --work ${CMAKE_CURRENT_BINARY_DIR}/recorded-corpus-score
+                   --max-silent 2)
+  set_tests_properties("recorded corpus: readings wrong without a warning at most the current bound"
+                       PROPERTIES LABELS recorded TIMEOUT 300)
+endif()
+# The corpus is what its generator makes (numpy; Debian's python3 with python3-numpy).
+if(EXISTS /usr/bin/python3)
+  execute_process(COMMAND /usr/bin/python3 -c "import numpy" RESULT_VARIABLE _fqcheck_numpy
+                  OUTPUT_QUIET ERROR_QUIET)
+  if(_fqcheck_numpy EQUAL 0)
+    add_test(NAME "recorded corpus: the checked-in files are what the generator makes"
+             COMMAND /usr/bin/python3 ${PROJECT_SOURCE_DIR}/scripts/make-recorded-corpus.py --check)
+    set_tests_properties("recorded corpus: the checked-in files are what the generator makes"
+                         PROPERTIES LABELS recorded TIMEOUT 300)
+  endif()
+endif()

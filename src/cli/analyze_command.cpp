@@ -5,6 +5,7 @@
 #include <iostream>
 #include <stdexcept>
 
+#include "fqcheck/cli/app.hpp"
 #include "fqcheck/cli/commands.hpp"
 #include "fqcheck/cli/outputs.hpp"
 #include "fqcheck/core/error.hpp"
@@ -106,6 +107,16 @@ int run_analyze(const AnalyzeArgs& a) {
     throw IoError(e.what());
   }
 
+  // What reading the file skipped or assumed (text columns, time stamps): io notes.
+  std::vector<std::string> reading_notes;
+  for (const auto& [key, value] : trace.metadata()) {
+    if (key.starts_with("note.")) reading_notes.push_back(value);
+  }
+  const auto& maneuvers = result.cases.front().conditions.front().configurations.front().maneuvers;
+  const std::size_t usable = static_cast<std::size_t>(
+      std::count_if(analysis.segmentation.segments.begin(), analysis.segmentation.segments.end(),
+                    [](const flighttest::Segment& s) { return s.usable && s.kind.has_value(); }));
+
   if (!a.quiet) {
     const auto& rep = analysis.conditioning;
     std::cout << fmt::format(
@@ -116,6 +127,7 @@ int run_analyze(const AnalyzeArgs& a) {
         rep.filtered ? fmt::format("low-pass {:.3g} Hz ({})", rep.filter_cutoff_hz,
                                    rep.dutch_roll_frequency_source)
                      : std::string("not filtered"));
+    for (const auto& n : reading_notes) std::cout << "  note: " << n << "\n";
     for (const auto& n : rep.notes) std::cout << "  note: " << n << "\n";
     std::cout << flighttest::segmentation_summary(analysis.segmentation);
     const auto& cfg = result.cases.front().conditions.front().configurations.front();
@@ -136,8 +148,29 @@ int run_analyze(const AnalyzeArgs& a) {
     }
     for (const auto& path : written) std::cout << "wrote " << path.string() << "\n";
   }
-  if (!cr) return 0;
-  return result.gated_pass() ? 0 : 1;
+  // An empty analysis is not a success: nothing was measured (exit 1, with the reason).
+  if (maneuvers.empty() || usable == 0) {
+    std::string why;
+    if (maneuvers.empty()) {
+      why = fmt::format(
+          "no maneuver found in {}: no control input beyond {} deg on the aileron (delta_a) or "
+          "the rudder (delta_r), and no bank-and-release; name the maneuvers in a trace "
+          "description ([[segments]]) or give --maneuver KIND for the whole trace",
+          a.trace_file, opt.segmentation.threshold_deg);
+    } else {
+      std::string reasons;
+      for (const auto& s : analysis.segmentation.segments) {
+        reasons += fmt::format("{}segment {}: {}", reasons.empty() ? "" : "; ", s.id,
+                               s.reason.empty() ? std::string("unclassified input") : s.reason);
+      }
+      why = fmt::format("no usable maneuver in {}: {} found, none usable ({})", a.trace_file,
+                        maneuvers.size(), reasons);
+    }
+    std::cerr << "fqcheck: " << why << "\n";
+    return static_cast<int>(ExitStatus::gate_failed);
+  }
+  if (!cr) return static_cast<int>(ExitStatus::pass);
+  return static_cast<int>(result.gated_pass() ? ExitStatus::pass : ExitStatus::gate_failed);
 }
 
 }  // namespace fqcheck::cli

@@ -197,8 +197,8 @@ int run(int argc, char** argv) {
   app.require_subcommand(1);
   app.footer(
       "fqcheck help COMMAND (or fqcheck COMMAND --help) describes a command.\n"
-      "Exit status: 0 success, 1 a gated requirement fails or is indeterminate, 2 usage or "
-      "input error, 3 internal error or out of memory.");
+      "Exit status: 0 success, 1 a gated requirement fails or is indeterminate (or analyze "
+      "found no usable maneuver), 2 usage or input error, 3 internal error or out of memory.");
 
   ModalArgs modal;
   auto* m = app.add_subcommand("modal", "eigenvalues, modes and numerators of each configuration");

@@ -10,7 +10,15 @@
 namespace fqcheck::criteria {
 
 std::string_view grading_basis_name(GradingBasis b) {
-  return b == GradingBasis::modes ? "modes" : "time_history";
+  switch (b) {
+    case GradingBasis::modes:
+      return "modes";
+    case GradingBasis::equivalent_system:
+      return "equivalent_system";
+    case GradingBasis::time_history:
+      break;
+  }
+  return "time_history";
 }
 namespace {
 template <class T>

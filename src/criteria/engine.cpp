@@ -64,7 +64,40 @@ struct LevelResult {
   std::vector<Check> checks;
   std::vector<std::string> notes;
   std::string reason;
+  double uncertainty = kNaN;
+  bool within_uncertainty = false;
 };
+
+// Sets check.uncertainty and within_uncertainty (|margin| <= U).
+void set_uncertainty(Check& c, double u) {
+  if (!(u > 0.0) || !std::isfinite(u)) return;
+  c.uncertainty = u;
+  c.within_uncertainty = std::isfinite(c.margin) && std::abs(c.margin) <= u;
+}
+
+// The status of deciding checks with uncertainties: fail if one fails beyond its
+// uncertainty, else within uncertainty if one straddles its limit, else pass / fail nominal.
+void grade_with_uncertainty(LevelResult& out, const Check& primary_nominal) {
+  bool clear_fail = false, straddle = false;
+  const Check* which = nullptr;
+  for (const auto& c : out.checks) {
+    if (!c.decides) continue;
+    if (!c.passed && !c.within_uncertainty) clear_fail = true;
+    if (c.within_uncertainty && !which) {
+      straddle = true;
+      which = &c;
+    }
+  }
+  (void)primary_nominal;
+  if (clear_fail || !straddle) return;
+  out.status = VerdictStatus::indeterminate;
+  out.within_uncertainty = true;
+  out.reason = fmt::format(
+      "within uncertainty: {} = {} +- {} {} the limit {} (margin {} inside the uncertainty); "
+      "neither a pass nor a fail can be stated",
+      which->name, num(which->value), num(which->uncertainty),
+      which->passed ? "just meets" : "just misses", num(which->limit), num(which->margin));
+}
 
 LevelResult no_limit_result(const Conditions& c, const std::string& what) {
   LevelResult r;
@@ -224,6 +257,12 @@ class Evaluator {
     }
     out.checks.push_back({out.metric, out.metric, v, t.unit, t.comparator, *limit, out.margin,
                           out.status == VerdictStatus::pass, true});
+    if (m.has_uncertainty()) {
+      const double u = m.value != 0.0 ? m.uncertainty * std::abs(v / m.value) : m.uncertainty;
+      set_uncertainty(out.checks.back(), u);
+      out.uncertainty = out.checks.back().uncertainty;
+      grade_with_uncertainty(out, out.checks.back());
+    }
     out.notes = notes_;
     return out;
   }
@@ -328,6 +367,20 @@ class Evaluator {
       out.checks.push_back(
           check("damping-frequency product", "zeta_d * omega_nd", z * w, "rad/s", *zw_min, !gov));
     }
+    if (zeta.has_uncertainty() || omega.has_uncertainty()) {
+      const double uz = zeta.has_uncertainty() ? zeta.uncertainty : 0.0;
+      const double uw = omega.has_uncertainty() ? omega.uncertainty : 0.0;
+      std::size_t k = 0;
+      // damping ratio (governing): the limit zw_min / w moves with w
+      const double u_required =
+          gov && required_text.rfind("min zeta_d omega_nd", 0) == 0 && w > 0 && zw_min
+              ? *zw_min * uw / (w * w)
+              : 0.0;
+      set_uncertainty(out.checks[k++], std::hypot(uz, u_required));
+      set_uncertainty(out.checks[k++], uw);
+      if (gov) set_uncertainty(out.checks[k++], uz);
+      if (zw_min) set_uncertainty(out.checks[k++], std::hypot(w * uz, z * uw));
+    }
     bool pass = true;
     for (const auto& ch : out.checks) pass = pass && (ch.passed || !ch.decides);
     // Primary: the first deciding check that fails, else the governing damping check.
@@ -350,9 +403,24 @@ class Evaluator {
     out.limit = primary->limit;
     out.comparator = primary->comparator;
     out.margin = primary->margin;
+    out.uncertainty = primary->uncertainty;
     out.limit_description =
         fmt::format("governing zeta_d = {} ({}); min omega_nd {} rad/s; {}", num(required),
                     required_text, num(lim->min_natural_frequency_rad_s), lim->source);
+    grade_with_uncertainty(out, *primary);
+    if (out.within_uncertainty) {
+      for (const auto& ch : out.checks) {
+        if (ch.decides && ch.within_uncertainty) {
+          out.metric = ch.metric;
+          out.unit = ch.unit;
+          out.value = ch.value;
+          out.limit = ch.limit;
+          out.margin = ch.margin;
+          out.uncertainty = ch.uncertainty;
+          break;
+        }
+      }
+    }
     out.notes = notes_;
     return out;
   }
@@ -456,6 +524,12 @@ class Evaluator {
     }
     out.checks.push_back({out.metric, out.metric, y, r.unit, Comparator::at_most, out.limit,
                           out.margin, out.status == VerdictStatus::pass, true});
+    if (m.has_uncertainty()) {
+      const double u = m.value != 0.0 ? m.uncertainty * std::abs(y / m.value) : m.uncertainty;
+      set_uncertainty(out.checks.back(), u);
+      out.uncertainty = out.checks.back().uncertainty;
+      grade_with_uncertainty(out, out.checks.back());
+    }
     out.notes = notes_;
     return out;
   }
@@ -508,6 +582,8 @@ void copy_result(const LevelResult& r, Verdict& v) {
   v.checks = r.checks;
   v.notes.insert(v.notes.end(), r.notes.begin(), r.notes.end());
   v.reason = r.reason;
+  v.uncertainty = r.uncertainty;
+  v.within_uncertainty = r.within_uncertainty;
 }
 
 Verdict grade_one(const Criteria& crit, const Requirement& q, const GradingContext& ctx,
@@ -564,14 +640,30 @@ Verdict grade_one(const Criteria& crit, const Requirement& q, const GradingConte
   if (main.status == VerdictStatus::not_applicable) return v;
   // Level achieved: best Level with limits that is met.
   std::vector<int> skipped;
+  std::string unsure;  // Levels within uncertainty so far
   for (int level : crit.levels) {
     const auto r = level == ctx.level ? main : ev.evaluate(q, level);
     if (r.no_limit) {
       skipped.push_back(level);
       continue;
     }
+    if (r.within_uncertainty) {
+      unsure += fmt::format("{}{}", unsure.empty() ? "" : ", ", level);
+      if (level == crit.levels.back()) {
+        v.notes.push_back(fmt::format(
+            "Level achieved unknown: Level(s) {} within uncertainty, no Level met beyond it",
+            unsure));
+      }
+      continue;
+    }
     if (r.status == VerdictStatus::pass) {
-      v.level_achieved = level;
+      if (unsure.empty()) {
+        v.level_achieved = level;
+      } else {
+        v.notes.push_back(
+            fmt::format("Level achieved unknown: Level {} is met, Level(s) {} within uncertainty",
+                        level, unsure));
+      }
       break;
     }
     if (r.status == VerdictStatus::indeterminate) {
@@ -613,6 +705,8 @@ Verdict aggregate(const Criteria& crit, const Requirement& q, const GradingConte
   v.checks = worst->checks;
   v.measurements = worst->measurements;
   v.reason = worst->reason;
+  v.uncertainty = worst->uncertainty;
+  v.within_uncertainty = worst->within_uncertainty;
   v.basis = worst->basis;
   v.governing_maneuver_id = worst->maneuver_id;
   std::string list;

@@ -14,7 +14,8 @@
 
 namespace fqcheck::criteria {
 namespace {
-using io::reading::expect_number;
+using io::reading::element_path;
+using io::reading::expect_finite_number;
 using io::reading::expect_table;
 using io::reading::location_of;
 using io::reading::TableReader;
@@ -140,7 +141,7 @@ void check_unambiguous(const std::vector<Row>& rows, const std::vector<const tom
               for (std::size_t i = 0; i < rows.size(); ++i) {
                 if (!matches(rows[i].when, c)) continue;
                 if (first) {
-                  fail_at(*nodes[i], st.file, fmt::format("{}[{}]", path, i),
+                  fail_at(*nodes[i], st.file, element_path(path, *nodes[i]->as_table(), i),
                           fmt::format("rows {} and {} both apply to {}", *first, i, describe(c)));
                 }
                 first = i;
@@ -230,9 +231,8 @@ std::vector<ScalarLimitRow> read_scalar_limits(const TableReader& r, const LoadS
   if (rows->empty()) r.fail(*r.find("limits"), "limits", "at least one limit row is needed");
   std::size_t i = 0;
   for (const auto& e : *rows) {
-    const auto path = fmt::format("{}[{}]", r.key_path("limits"), i++);
-    const auto& t = expect_table(e, st.file, path);
-    TableReader row(t, st.file, path,
+    const auto& t = expect_table(e, st.file, fmt::format("{}[{}]", r.key_path("limits"), i));
+    TableReader row(t, st.file, element_path(r.key_path("limits"), t, i++),
                     {"level", "class", "category", "flight_phase", "speed_range", "direction",
                      "value", "source"});
     ScalarLimitRow l;
@@ -253,7 +253,7 @@ std::vector<ScalarLimitRow> read_scalar_limits(const TableReader& r, const LoadS
 // --- curves --------------------------------------------------------------------------------
 
 Curve read_curve(const std::string& name, const toml::table& t, const std::string& file) {
-  const std::string path = "curves." + name;
+  const std::string path = "curves." + io::reading::key_segment(name);
   TableReader r(t, file, path,
                 {"title", "x_unit", "y_unit", "points", "period", "uncertainty_x", "uncertainty_y",
                  "source", "note"});
@@ -264,9 +264,9 @@ Curve read_curve(const std::string& name, const toml::table& t, const std::strin
   c.y_unit = r.string("y_unit");
   c.source = r.string("source");
   c.note = r.optional_string("note").value_or("");
-  c.period = r.optional_number("period");
-  c.uncertainty_x = r.optional_number("uncertainty_x").value_or(0.0);
-  c.uncertainty_y = r.optional_number("uncertainty_y").value_or(0.0);
+  c.period = r.optional_finite_number("period");
+  c.uncertainty_x = r.optional_finite_number("uncertainty_x").value_or(0.0);
+  c.uncertainty_y = r.optional_finite_number("uncertainty_y").value_or(0.0);
   const auto& points = r.array("points");
   std::vector<const toml::node*> nodes;
   std::size_t i = 0;
@@ -275,8 +275,8 @@ Curve read_curve(const std::string& name, const toml::table& t, const std::strin
     if (!p.is_array() || p.as_array()->size() != 2) {
       fail_at(p, file, key, "a curve point must be an array [x, y] of two numbers");
     }
-    c.x.push_back(expect_number(*p.as_array()->get(0), file, key + "[0]"));
-    c.y.push_back(expect_number(*p.as_array()->get(1), file, key + "[1]"));
+    c.x.push_back(expect_finite_number(*p.as_array()->get(0), file, key + "[0]"));
+    c.y.push_back(expect_finite_number(*p.as_array()->get(1), file, key + "[1]"));
     nodes.push_back(&p);
   }
   if (c.x.size() < 2) r.fail(points, "points", "a curve needs at least two points");
@@ -326,9 +326,9 @@ Applicability read_applicability(const TableReader& parent, const LoadState& st)
   if (measure::find_metric(a.metric)->unit != "deg") {
     r.fail(*r.find("metric"), "metric", "the applicability metric must be in deg");
   }
-  a.max_value = r.number("max_deg");
-  a.window_dutch_roll_periods = r.number("window_dutch_roll_periods");
-  a.window_minimum_s = r.optional_number("window_minimum_s").value_or(0.0);
+  a.max_value = r.finite_number("max_deg");
+  a.window_dutch_roll_periods = r.finite_number("window_dutch_roll_periods");
+  a.window_minimum_s = r.optional_finite_number("window_minimum_s").value_or(0.0);
   if (!(a.window_dutch_roll_periods >= 0) || !(a.window_minimum_s >= 0) ||
       !(a.window_dutch_roll_periods > 0 || a.window_minimum_s > 0)) {
     r.fail_here("window_dutch_roll_periods", "the applicability window must be positive");
@@ -367,8 +367,8 @@ DutchRollRule read_dutch_roll(const TableReader& r, const LoadState& st) {
   if (rows.empty()) r.fail(rows, "limits", "at least one limit row is needed");
   std::size_t i = 0;
   for (const auto& e : rows) {
-    const auto path = fmt::format("{}[{}]", r.key_path("limits"), i++);
-    TableReader row(expect_table(e, st.file, path), st.file, path,
+    const auto& t = expect_table(e, st.file, fmt::format("{}[{}]", r.key_path("limits"), i));
+    TableReader row(t, st.file, element_path(r.key_path("limits"), t, i++),
                     {"level", "class", "category", "flight_phase", "speed_range", "direction",
                      "min_damping_ratio", "min_damping_frequency_product_rad_s",
                      "min_natural_frequency_rad_s", "source"});
@@ -406,7 +406,7 @@ DutchRollRule read_dutch_roll(const TableReader& r, const LoadState& st) {
     Selector s = read_selector(c, st);
     if (s.classes.empty()) c.missing("class");
     out.classes = s.classes;
-    out.max_required_damping_ratio = c.number("max_required_damping_ratio");
+    out.max_required_damping_ratio = c.finite_number("max_required_damping_ratio");
     out.source = c.optional_string("source").value_or("");
     d.cap = out;
   }
@@ -418,16 +418,18 @@ DutchRollRule read_dutch_roll(const TableReader& r, const LoadState& st) {
              "the omega^2 |phi/beta| increment needs bank_sideslip_ratio_metric");
     }
     FrequencyIncrement out;
-    out.threshold_rad2_s2 = c.number("threshold_rad2_s2");
+    out.threshold_rad2_s2 = c.finite_number("threshold_rad2_s2");
     out.source = c.optional_string("source").value_or("");
     const auto& coeffs = c.array("coefficients");
     std::size_t k = 0;
     for (const auto& e : coeffs) {
-      const auto path = fmt::format("{}[{}]", c.key_path("coefficients"), k++);
-      TableReader row(expect_table(e, st.file, path), st.file, path, {"level", "value", "source"});
+      const auto& t =
+          expect_table(e, st.file, fmt::format("{}[{}]", c.key_path("coefficients"), k));
+      TableReader row(t, st.file, element_path(c.key_path("coefficients"), t, k++),
+                      {"level", "value", "source"});
       ScalarLimitRow l;
       l.when = read_selector(row, st);
-      l.value = row.number("value");
+      l.value = row.finite_number("value");
       l.source = row.optional_string("source").value_or("");
       out.coefficient_rad_s.push_back(std::move(l));
     }
@@ -451,8 +453,8 @@ CurveRule read_curve_rule(const TableReader& r, const LoadState& st) {
   std::vector<const toml::node*> nodes;
   std::size_t i = 0;
   for (const auto& e : rows) {
-    const auto path = fmt::format("{}[{}]", r.key_path("limits"), i++);
-    TableReader row(expect_table(e, st.file, path), st.file, path,
+    const auto& t = expect_table(e, st.file, fmt::format("{}[{}]", r.key_path("limits"), i));
+    TableReader row(t, st.file, element_path(r.key_path("limits"), t, i++),
                     {"level", "class", "category", "flight_phase", "speed_range", "direction",
                      "curve", "source"});
     CurveLimitRow l;
@@ -486,8 +488,7 @@ NotGradedRule read_not_graded(const TableReader& r, const LoadState& st) {
   return n;
 }
 
-Requirement read_requirement(const toml::node& node, const std::string& path, const LoadState& st) {
-  const auto& t = expect_table(node, st.file, path);
+Requirement read_requirement(const toml::table& t, const std::string& path, const LoadState& st) {
   const auto* kind_node = t.get("kind");
   if (!kind_node) {
     throw InputError(location_of(t, st.file, path + ".kind"), "missing required key 'kind'");
@@ -510,9 +511,13 @@ Requirement read_requirement(const toml::node& node, const std::string& path, co
     if (const auto b = r.optional_string("basis")) {
       if (*b == "modes") {
         q.basis = GradingBasis::modes;
+      } else if (*b == "equivalent_system") {
+        q.basis = GradingBasis::equivalent_system;
       } else if (*b != "time_history") {
         r.fail(*r.find("basis"), "basis",
-               fmt::format("unknown grading basis '{}' (known: time_history, modes)", *b));
+               fmt::format("unknown grading basis '{}' (known: time_history, modes, "
+                           "equivalent_system)",
+                           *b));
       }
     }
     q.not_applicable_when_mode_absent = r.boolean("not_applicable_when_mode_absent", false);
@@ -594,7 +599,9 @@ Criteria read_criteria(const toml::table& root, const std::string& file) {
   if (const auto* curves = r.optional_subtable("curves")) {
     for (const auto& [k, v] : *curves) {
       const std::string name(k.str());
-      c.curves.emplace(name, read_curve(name, expect_table(v, file, "curves." + name), file));
+      c.curves.emplace(
+          name, read_curve(name, expect_table(v, file, "curves." + io::reading::key_segment(name)),
+                           file));
     }
   }
   st.curves = &c.curves;
@@ -602,8 +609,8 @@ Criteria read_criteria(const toml::table& root, const std::string& file) {
     std::vector<const toml::node*> nodes;
     std::size_t i = 0;
     for (const auto& e : *rows) {
-      const auto path = fmt::format("roll_performance[{}]", i++);
-      TableReader row(expect_table(e, file, path), file, path,
+      const auto& t = expect_table(e, file, fmt::format("roll_performance[{}]", i));
+      TableReader row(t, file, element_path("roll_performance", t, i++),
                       {"level", "class", "category", "flight_phase", "speed_range", "bank_deg",
                        "time_s", "source"});
       RollPerformanceRow p;
@@ -627,8 +634,9 @@ Criteria read_criteria(const toml::table& root, const std::string& file) {
   std::set<std::string> ids;
   std::size_t i = 0;
   for (const auto& e : reqs) {
-    const auto path = fmt::format("requirement[{}]", i++);
-    auto q = read_requirement(e, path, st);
+    const auto& t = expect_table(e, file, fmt::format("requirement[{}]", i));
+    const auto path = element_path("requirement", t, i++);
+    auto q = read_requirement(t, path, st);
     if (!ids.insert(q.id).second) {
       fail_at(*e.as_table()->get("id"), file, path + ".id",
               fmt::format("duplicate requirement id '{}'", q.id));
@@ -644,16 +652,7 @@ Criteria read_criteria(const toml::table& root, const std::string& file) {
 }  // namespace
 
 Criteria parse_criteria(std::string_view text, std::string source_name) {
-  toml::table root;
-  try {
-    root = toml::parse(text, source_name);
-  } catch (const toml::parse_error& e) {
-    const auto& b = e.source().begin;
-    throw InputError(SourceLocation{source_name, static_cast<long>(b.line),
-                                    static_cast<long>(b.column), "(TOML syntax)"},
-                     std::string(e.description()));
-  }
-  return read_criteria(root, source_name);
+  return read_criteria(io::reading::parse_document(text, source_name), source_name);
 }
 
 Criteria load_criteria(const std::filesystem::path& file) {

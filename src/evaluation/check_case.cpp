@@ -126,7 +126,8 @@ void mark_model_disagreements(ConfigurationResult& cfg) {
   auto disagreements_for = [&](const criteria::Verdict& v) {
     std::vector<const CrossCheck*> out;
     for (const auto& mr : cfg.maneuvers) {
-      const bool modal = v.governing_maneuver_id == criteria::kLinearModelManeuverId;
+      const bool modal = v.governing_maneuver_id == criteria::kLinearModelManeuverId ||
+                         v.governing_maneuver_id == kEquivalentSystemManeuverId;
       if (!modal && mr.spec.id != v.governing_maneuver_id) continue;
       for (const auto& c : mr.cross_checks) {
         if (c.outcome != CrossCheckOutcome::disagree) continue;
@@ -143,15 +144,15 @@ void mark_model_disagreements(ConfigurationResult& cfg) {
   for (auto& v : cfg.verdicts) {
     for (const auto* c : disagreements_for(v)) {
       v.model_disagreement = true;
-      v.notes.push_back(fmt::format(
-          "model cross-check disagrees: {} on {} reads {} ({}), the linear model gives {}{} "
-          "(tolerance {}){}",
-          c->metric, c->maneuver_id, fmt::format("{:.4g}", c->reading), c->reading_status,
-          fmt::format("{:.4g}", c->model),
-          c->model_low != c->model_high
-              ? fmt::format(" (range {:.4g}...{:.4g})", c->model_low, c->model_high)
-              : std::string(),
-          c->tolerance, c->note.empty() ? "" : "; " + c->note));
+      v.notes.push_back(
+          fmt::format("model cross-check disagrees: {} on {} reads {} ({}), the {} gives {}{} "
+                      "(tolerance {}){}",
+                      c->metric, c->maneuver_id, fmt::format("{:.4g}", c->reading),
+                      c->reading_status, c->counterpart, fmt::format("{:.4g}", c->model),
+                      c->model_low != c->model_high
+                          ? fmt::format(" (range {:.4g}...{:.4g})", c->model_low, c->model_high)
+                          : std::string(),
+                      c->tolerance, c->note.empty() ? "" : "; " + c->note));
     }
   }
 }
@@ -318,7 +319,27 @@ void check_waivers(const CaseFile& c, const criteria::Criteria& cr) {
   }
 }
 
-CaseResult check_case(const CaseFile& c, const criteria::Criteria& cr, const CheckOptions& opt) {
+namespace {
+// basis = equivalent_system on a simulated airplane: the linear model's modes, as basis =
+// modes (criteria/criteria.hpp); the copy is made only when a requirement names it.
+const criteria::Criteria& resolve_equivalent_system_basis(const criteria::Criteria& cr,
+                                                          std::optional<criteria::Criteria>& copy) {
+  const bool any = std::any_of(cr.requirements.begin(), cr.requirements.end(), [](const auto& q) {
+    return q.basis == criteria::GradingBasis::equivalent_system;
+  });
+  if (!any) return cr;
+  copy = cr;
+  for (auto& q : copy->requirements)
+    if (q.basis == criteria::GradingBasis::equivalent_system)
+      q.basis = criteria::GradingBasis::modes;
+  return *copy;
+}
+}  // namespace
+
+CaseResult check_case(const CaseFile& c, const criteria::Criteria& criteria_as_given,
+                      const CheckOptions& opt) {
+  std::optional<criteria::Criteria> resolved;
+  const criteria::Criteria& cr = resolve_equivalent_system_basis(criteria_as_given, resolved);
   CaseResult out;
   out.case_file = c;
   const auto& plan = c.test_plan ? *c.test_plan : cr.test_plan;

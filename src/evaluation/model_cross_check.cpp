@@ -399,4 +399,205 @@ void phase_checks(std::vector<CrossCheck>& out, const Trace& trace, const Maneuv
 }
 }  // namespace
 
+// ---- Recorded data: the fitted equivalent system as the counterpart ----
+
+namespace {
+
+namespace fl = fqcheck::flighttest;
+
+double larger_error(const fl::ModeEstimate& e) {
+  const double a = e.standard_error, b = e.standard_error_coloured;
+  if (std::isnan(a)) return b;
+  if (std::isnan(b)) return a;
+  return std::max(a, b);
+}
+
+std::string flag_codes(const fl::EquivalentSystemSummary& fit) {
+  std::string s;
+  for (const auto& f : fit.flags) s += (s.empty() ? "" : ", ") + f.code;
+  return s;
+}
+
+// Why a mode estimate is not supported ("" when it is).
+std::string mode_unsupported(const fl::ModeEstimate& e, const char* what) {
+  if (!e.present) return fmt::format("the fitted system has no {}", what);
+  if (e.identifiable) return {};
+  return fmt::format("{} not identifiable{}", what, e.note.empty() ? "" : ": " + e.note);
+}
+
+}  // namespace
+
+FitSupport fit_support(const fl::EquivalentSystemSummary& fit) {
+  FitSupport s;
+  std::string global;
+  if (fit.termination != fl::EquivalentSystemTermination::convergence) {
+    global = fmt::format("the fit did not converge ({}: {})", fl::termination_name(fit.termination),
+                         fit.message);
+  }
+  for (const auto& f : fit.flags) {
+    if (f.code == "poor_fit" || f.code == "ill_conditioned" || f.code == "not_converged") {
+      global += (global.empty() ? "" : "; ") + f.code + ": " + f.reason;
+    }
+  }
+  const auto& m = fit.modes;
+  if (!global.empty()) {
+    s.dutch_roll_reason = s.roll_reason = s.spiral_reason = global;
+    return s;
+  }
+  s.dutch_roll_reason = mode_unsupported(m.dutch_roll_damping_ratio, "Dutch-roll damping ratio");
+  if (s.dutch_roll_reason.empty()) {
+    s.dutch_roll_reason =
+        mode_unsupported(m.dutch_roll_natural_frequency, "Dutch-roll natural frequency");
+  }
+  s.roll_reason = mode_unsupported(m.roll_mode_time_constant, "roll-mode time constant");
+  s.spiral_reason = mode_unsupported(m.spiral_root, "spiral root");
+  s.dutch_roll = s.dutch_roll_reason.empty();
+  s.roll = s.roll_reason.empty();
+  s.spiral = s.spiral_reason.empty();
+  return s;
+}
+
+modal::ModalAnalysis fitted_modal_analysis(const fl::EquivalentSystemSummary& fit) {
+  modal::ModalAnalysis out;
+  if (fit.model.A.size() == 0 || !fit.model.A.allFinite()) return out;
+  try {
+    out = modal::analyze_modes(fit.model);
+  } catch (const std::invalid_argument&) {
+    return {};
+  }
+  // The fit's own labels (equivalent_system.hpp "Modes"): the eigenvalue nearest each of its
+  // mode values.
+  out.dutch_roll.reset();
+  out.roll.reset();
+  out.spiral.reset();
+  out.heading.reset();
+  const auto& fm = fit.modes;
+  auto nearest = [&](bool oscillatory, std::complex<double> target) -> std::optional<std::size_t> {
+    std::optional<std::size_t> best;
+    double dist = INFINITY;
+    for (std::size_t i = 0; i < out.modes.size(); ++i) {
+      if (out.modes[i].oscillatory != oscillatory) continue;
+      const double d = std::abs(out.modes[i].eigenvalue() - target);
+      if (d < dist) {
+        dist = d;
+        best = i;
+      }
+    }
+    return best;
+  };
+  if (fm.dutch_roll_damping_ratio.present && fm.dutch_roll_natural_frequency.present) {
+    const double z = fm.dutch_roll_damping_ratio.value, w = fm.dutch_roll_natural_frequency.value;
+    out.dutch_roll = nearest(true, {-z * w, w * std::sqrt(std::max(0.0, 1.0 - z * z))});
+  }
+  if (fm.roll_mode_time_constant.present && fm.roll_mode_time_constant.value != 0.0) {
+    out.roll = nearest(false, {-1.0 / fm.roll_mode_time_constant.value, 0.0});
+  }
+  if (fm.spiral_root.present) out.spiral = nearest(false, {fm.spiral_root.value, 0.0});
+  if (out.spiral && out.roll && *out.spiral == *out.roll) out.spiral.reset();
+  for (std::size_t i = 0; i < out.modes.size(); ++i) {
+    auto& k = out.modes[i].kind;
+    if (out.dutch_roll && i == *out.dutch_roll) {
+      k = modal::ModeKind::dutch_roll;
+    } else if (out.roll && i == *out.roll) {
+      k = modal::ModeKind::roll;
+    } else if (out.spiral && i == *out.spiral) {
+      k = modal::ModeKind::spiral;
+    } else if (k == modal::ModeKind::dutch_roll || k == modal::ModeKind::roll ||
+               k == modal::ModeKind::spiral) {
+      k = out.modes[i].oscillatory ? modal::ModeKind::coupled_oscillatory
+                                   : modal::ModeKind::unidentified;
+    }
+  }
+  return out;
+}
+
+std::string_view cross_check_mode(std::string_view metric) {
+  namespace id = mm::metric;
+  if (metric == id::dutch_roll_damping_ratio || metric == id::dutch_roll_natural_frequency ||
+      metric == id::dutch_roll_damping_frequency_product || metric == id::dutch_roll_period ||
+      metric == id::sideslip_phase || metric == id::roll_rate_sideslip_phase) {
+    return "dutch_roll";
+  }
+  if (metric == id::roll_mode_time_constant) return "roll";
+  if (metric == id::spiral_time_to_double || metric == id::spiral_time_to_half) return "spiral";
+  return {};
+}
+
+std::vector<CrossCheck> cross_check_readings_against_fit(
+    const Trace& trace, const ManeuverSpec& spec, const ManeuverTiming& timing,
+    const std::vector<mm::Measurement>& readings, const fl::EquivalentSystemSummary& fit,
+    std::string_view fitted_maneuver_id) {
+  namespace id = mm::metric;
+  const auto modes = fitted_modal_analysis(fit);
+  std::vector<CrossCheck> out = cross_check_readings(trace, spec, timing, {}, readings, modes);
+  const FitSupport support = fit_support(fit);
+  const std::string counterpart = fmt::format("equivalent system fitted to {}", fitted_maneuver_id);
+  const std::string validity = "valid";
+  const auto& fm = fit.modes;
+  const double z = fm.dutch_roll_damping_ratio.value, w = fm.dutch_roll_natural_frequency.value;
+  const double sz = larger_error(fm.dutch_roll_damping_ratio);
+  const double sw = larger_error(fm.dutch_roll_natural_frequency);
+  const double lam = fm.spiral_root.value, slam = larger_error(fm.spiral_root);
+  auto sigma_of = [&](std::string_view metric, double value) {
+    if (metric == id::dutch_roll_damping_ratio) return sz;
+    if (metric == id::dutch_roll_natural_frequency) return sw;
+    if (metric == id::dutch_roll_damping_frequency_product) return std::hypot(w * sz, z * sw);
+    if (metric == id::dutch_roll_period) {
+      const double rel_z = z != 0.0 ? z * z / (1.0 - z * z) * sz / std::abs(z) : 0.0;
+      return std::abs(value) * std::hypot(sw / w, rel_z);
+    }
+    if (metric == id::roll_mode_time_constant) return larger_error(fm.roll_mode_time_constant);
+    if (metric == id::spiral_time_to_double || metric == id::spiral_time_to_half) {
+      return std::isfinite(value) ? std::abs(value) * slam / std::abs(lam)
+                                  : std::numeric_limits<double>::quiet_NaN();
+    }
+    return std::numeric_limits<double>::quiet_NaN();  // phases: the stated tolerance alone
+  };
+  for (auto& c : out) {
+    c.counterpart = counterpart;
+    c.counterpart_validity = validity;
+    // the checks above speak of "the model": here it is the fitted system
+    for (std::size_t at = c.note.find("the model"); at != std::string::npos;
+         at = c.note.find("the model", at)) {
+      c.note.replace(at, 9, "the fitted system");
+      at += 17;
+    }
+    const std::string_view mode = cross_check_mode(c.metric);
+    const bool supported = mode == "dutch_roll" ? support.dutch_roll
+                           : mode == "roll"     ? support.roll
+                           : mode == "spiral"   ? support.spiral
+                                                : false;
+    const std::string& why = mode == "dutch_roll" ? support.dutch_roll_reason
+                             : mode == "roll"     ? support.roll_reason
+                                                  : support.spiral_reason;
+    c.counterpart_standard_error = sigma_of(c.metric, c.model);
+    const std::string mode_words = mode == "dutch_roll" ? "Dutch roll"
+                                   : mode == "roll"     ? "roll mode"
+                                                        : "spiral";
+    if (!fit.valid) {
+      c.counterpart_validity = supported
+                                   ? fmt::format("supports the {} (flags of the whole fit: {})",
+                                                 mode_words, flag_codes(fit))
+                                   : fmt::format("not valid for the {}: {}", mode_words, why);
+    }
+    if (!supported) {
+      c.outcome = CrossCheckOutcome::not_comparable;
+      c.note = "the fit does not support this comparison: " + why +
+               (c.note.empty() ? std::string() : "; " + c.note);
+      continue;
+    }
+    const double s2 = 2.0 * c.counterpart_standard_error;
+    if (std::isfinite(s2) && s2 > 0.0) {
+      c.tolerance += fmt::format(", or 2 sigma of the fit ({:.3g})", s2);
+      if (c.outcome == CrossCheckOutcome::disagree && std::isfinite(c.reading) &&
+          std::isfinite(c.model_low) && std::isfinite(c.model_high) &&
+          c.reading >= c.model_low - s2 && c.reading <= c.model_high + s2) {
+        c.outcome = CrossCheckOutcome::agree;
+        c.note += (c.note.empty() ? "" : "; ") + std::string("within 2 sigma of the fitted value");
+      }
+    }
+  }
+  return out;
+}
+
 }  // namespace fqcheck::evaluation

@@ -119,7 +119,28 @@ Measurement TraceMetricSource::compute(const MetricQuery& q) {
          "deviations about zero from the input end (eq 3-1)"}};
     mm::DutchRollResult r;
     std::string tried;
+    // Recorded data (analyze_recorded marks every maneuver window with "segment"): the
+    // noise-aware reading (measure/dutch_roll.hpp) with the trim segment before the input
+    // start; its value carries an uncertainty. Simulated traces keep the ladder below.
+    const bool recorded = trace_.metadata().count("segment") > 0;
+    if (recorded) {
+      mm::DutchRollOptions o;
+      o.noise_aware = true;
+      o.input_end_s = end;
+      o.trim_end_s = t0;
+      o.least_favourable_from_s = skip;
+      r = mm::measure_dutch_roll(trace_, o);
+      for (auto* m :
+           {&r.damping_ratio, &r.natural_frequency, &r.damping_frequency_product, &r.period}) {
+        m->provenance.notes.push_back(fmt::format(
+            "recorded data: noise-aware reading, trim segment before {:.4g} s, extrema after the "
+            "input end {:.4g} s",
+            t0, end));
+        note_context(*m, "tau_R", context_.roll_mode_time_constant_s);
+      }
+    }
     for (const auto& rung : ladder) {
+      if (recorded) break;
       mm::DutchRollOptions o;
       o.input_end_s = end;
       o.least_favourable_from_s = rung.skip_before_s;
@@ -223,6 +244,12 @@ Measurement TraceMetricSource::compute(const MetricQuery& q) {
     o.remove_roll_subsidence_from_p = true;
     o.dutch_roll_decay_rate_1_s = decay_rate_of(context_);
     o.direction = dir;
+    // A step that is taken off: the phase fit ends at its removal (phase.hpp), after which
+    // the response is another one. Not for a pulse: its free response after the input is the
+    // response 3.3.2.3 grades.
+    const bool step =
+        spec_.kind == ManeuverKind::aileron_step || spec_.kind == ManeuverKind::rudder_step;
+    if (step && std::isfinite(t_end) && t_end > t0) o.window_end_s = t_end;
     auto m = metric == id::sideslip_phase ? mm::measure_sideslip_phase(trace_, o)
                                           : mm::measure_roll_rate_sideslip_phase(trace_, o);
     note_context(m, "T_d", context_.dutch_roll_period_s);
@@ -261,6 +288,11 @@ Measurement TraceMetricSource::compute(const MetricQuery& q) {
 
 ContextValue representative_dutch_roll_period(const Measurement& period,
                                               const std::string& source) {
+  // The noise-aware reading already is a fit over every usable extremum.
+  if (period.has_uncertainty()) {
+    return {period.value,
+            fmt::format("{} (fitted period, +- {:.3g} s)", source, period.uncertainty)};
+  }
   for (const auto& t : period.provenance.tables) {
     if (t.name != "peak pairs") continue;
     std::size_t col = t.columns.size(), half = t.columns.size();

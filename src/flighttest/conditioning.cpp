@@ -431,7 +431,9 @@ std::optional<double> estimate_oscillation_frequency_rad_s(const std::vector<dou
     d.push_back(std::isfinite(v) ? v : 0.0);
   }
   const double duration = dtd * static_cast<double>(d.size());
-  if (duration < 2.0 / f_min_hz || f_max_hz >= 0.5 / dtd) return std::nullopt;
+  // 1.5 cycles of the lowest frequency searched must fit in the record.
+  f_min_hz = std::max(f_min_hz, 1.5 / duration);
+  if (!(f_max_hz > f_min_hz) || f_max_hz >= 0.5 / dtd) return std::nullopt;
   const double mean = std::accumulate(d.begin(), d.end(), 0.0) / static_cast<double>(d.size());
   double energy = 0.0;
   for (auto& v : d) {
@@ -463,6 +465,182 @@ std::optional<double> estimate_oscillation_frequency_rad_s(const std::vector<dou
   const double df = (f_max_hz - f_min_hz) / (nf - 1);
   const double f = f_min_hz + (static_cast<double>(kmax) + shift) * df;
   return 2.0 * kPi * f;
+}
+
+double estimate_noise_sigma(const std::vector<double>& values) {
+  std::vector<double> d4;
+  d4.reserve(values.size());
+  for (std::size_t i = 0; i + 4 < values.size(); ++i) {
+    const double v =
+        values[i] - 4.0 * values[i + 1] + 6.0 * values[i + 2] - 4.0 * values[i + 3] + values[i + 4];
+    if (std::isfinite(v)) d4.push_back(std::abs(v));
+  }
+  if (d4.size() < 5) return kNaN;
+  return 1.4826 * median_of(std::move(d4)) / std::sqrt(70.0);
+}
+
+namespace {
+
+// Half the range between the 0.5 % and 99.5 % quantiles of the finite samples.
+double robust_amplitude(const std::vector<double>& values) {
+  std::vector<double> v;
+  v.reserve(values.size());
+  for (double x : values) {
+    if (std::isfinite(x)) v.push_back(x);
+  }
+  if (v.size() < 2) return kNaN;
+  const auto at = [&](double q) {  // order statistic floor(q (n - 1)), linear time
+    const auto k = static_cast<std::ptrdiff_t>(std::floor(q * static_cast<double>(v.size() - 1)));
+    std::nth_element(v.begin(), v.begin() + k, v.end());
+    return v[static_cast<std::size_t>(k)];
+  };
+  const double hi = at(0.995);
+  return 0.5 * (hi - at(0.005));
+}
+
+const Channel* find_channel(const std::vector<Channel>& chans, std::string_view name) {
+  for (const auto& c : chans) {
+    if (c.name == name) return &c;
+  }
+  return nullptr;
+}
+
+// Solves the symmetric system a x = b (n <= 8) by Gaussian elimination with partial pivoting;
+// also returns the diagonal of a^-1 (for standard errors). False when singular.
+bool solve_normal_equations(std::vector<std::vector<double>> a, std::vector<double> b,
+                            std::vector<double>& x, double& inverse_00) {
+  const std::size_t n = b.size();
+  // augment with e_0 to get the first column of a^-1
+  std::vector<double> e(n, 0.0);
+  e[0] = 1.0;
+  for (std::size_t c = 0; c < n; ++c) {
+    std::size_t piv = c;
+    for (std::size_t r = c + 1; r < n; ++r) {
+      if (std::abs(a[r][c]) > std::abs(a[piv][c])) piv = r;
+    }
+    if (!(std::abs(a[piv][c]) > 1e-300)) return false;
+    std::swap(a[c], a[piv]);
+    std::swap(b[c], b[piv]);
+    std::swap(e[c], e[piv]);
+    for (std::size_t r = c + 1; r < n; ++r) {
+      const double f = a[r][c] / a[c][c];
+      for (std::size_t k = c; k < n; ++k) a[r][k] -= f * a[c][k];
+      b[r] -= f * b[c];
+      e[r] -= f * e[c];
+    }
+  }
+  x.assign(n, 0.0);
+  std::vector<double> y(n, 0.0);
+  for (std::size_t c = n; c-- > 0;) {
+    double v = b[c], w = e[c];
+    for (std::size_t k = c + 1; k < n; ++k) {
+      v -= a[c][k] * x[k];
+      w -= a[c][k] * y[k];
+    }
+    x[c] = v / a[c][c];
+    y[c] = w / a[c][c];
+    if (!std::isfinite(x[c]) || !std::isfinite(y[c])) return false;
+  }
+  inverse_00 = y[0];
+  return true;
+}
+
+}  // namespace
+
+std::optional<double> estimate_roll_mode_time_constant_s(const Trace& trace) {
+  const auto& t = trace.time();
+  const auto& chans = trace.channels();
+  const Channel* p = find_channel(chans, channels::roll_rate);
+  if (!p || t.size() < 20) return std::nullopt;
+  auto canonical = [&](const Channel& c,
+                       std::string_view unit) -> std::optional<std::vector<double>> {
+    const auto f = conversion_factor(c.unit, unit);
+    if (!f) return std::nullopt;
+    std::vector<double> v(c.values);
+    for (auto& x : v) x *= *f;
+    return v;
+  };
+  const auto pv = canonical(*p, "deg/s");
+  if (!pv) return std::nullopt;
+  std::vector<std::vector<double>> regressors{*pv};
+  const std::pair<std::string_view, std::string_view> others[] = {{channels::sideslip, "deg"},
+                                                                  {channels::yaw_rate, "deg/s"},
+                                                                  {channels::aileron, "deg"},
+                                                                  {channels::rudder, "deg"}};
+  for (const auto& [name, unit] : others) {
+    if (const Channel* c = find_channel(chans, name)) {
+      if (auto v = canonical(*c, unit)) regressors.push_back(std::move(*v));
+    }
+  }
+  // Integral form: p[k] - p[k0] = L_p I_p[k] + sum L_j I_j[k] + c (t[k] - t[k0]) + d, I =
+  // trapezoidal integrals from k0 (the integrals carry little of the sensors' noise, so the
+  // regressors' noise does not bias L_p; an input edge between samples costs one sample).
+  // Over the longest run of samples with every regressor finite.
+  const std::size_t nreg = regressors.size();
+  std::size_t best_from = 0, best_len = 0;
+  for (std::size_t i = 0; i < t.size();) {
+    auto finite_at = [&](std::size_t k) {
+      for (const auto& r : regressors) {
+        if (!std::isfinite(r[k])) return false;
+      }
+      return true;
+    };
+    if (!finite_at(i)) {
+      ++i;
+      continue;
+    }
+    std::size_t j = i;
+    while (j < t.size() && finite_at(j)) ++j;
+    if (j - i > best_len) best_from = i, best_len = j - i;
+    i = j;
+  }
+  const std::size_t m = nreg + 2;  // + ramp (constant in p-dot) + intercept
+  if (best_len < 10 * m) return std::nullopt;
+  std::vector<std::vector<double>> ata(m, std::vector<double>(m, 0.0));
+  std::vector<double> atb(m, 0.0), row(m, 0.0), integral(nreg, 0.0);
+  double yy = 0.0;
+  const std::size_t k0 = best_from;
+  // The integrals at every sample, the normal equations from at most ~50000 rows (adjacent
+  // rows of the integral form carry almost the same information; a 1-h 100-Hz record costs
+  // milliseconds).
+  const std::size_t stride = std::max<std::size_t>(1, best_len / 50000);
+  std::size_t n = 0;
+  for (std::size_t k = k0; k < k0 + best_len; ++k) {
+    if (k > k0) {
+      const double h = t[k] - t[k - 1];
+      for (std::size_t j = 0; j < nreg; ++j) {
+        integral[j] += 0.5 * h * (regressors[j][k] + regressors[j][k - 1]);
+      }
+    }
+    if ((k - k0) % stride != 0) continue;
+    ++n;
+    const double y = (*pv)[k] - (*pv)[k0];
+    for (std::size_t j = 0; j < nreg; ++j) row[j] = integral[j];
+    row[nreg] = t[k] - t[k0];
+    row[nreg + 1] = 1.0;
+    for (std::size_t j = 0; j < m; ++j) {
+      atb[j] += row[j] * y;
+      for (std::size_t q = 0; q < m; ++q) ata[j][q] += row[j] * row[q];
+    }
+    yy += y * y;
+  }
+  // scale the columns (integrals grow with the record) for the elimination
+  std::vector<double> scale(m, 1.0);
+  for (std::size_t j = 0; j < m; ++j) scale[j] = ata[j][j] > 0.0 ? 1.0 / std::sqrt(ata[j][j]) : 1.0;
+  for (std::size_t j = 0; j < m; ++j) {
+    atb[j] *= scale[j];
+    for (std::size_t q = 0; q < m; ++q) ata[j][q] *= scale[j] * scale[q];
+  }
+  std::vector<double> x;
+  double inv00 = kNaN;
+  if (!solve_normal_equations(ata, atb, x, inv00)) return std::nullopt;
+  double rss = yy;
+  for (std::size_t j = 0; j < m; ++j) rss -= x[j] * atb[j];
+  const double s2 = std::max(rss, 0.0) / static_cast<double>(n - m);
+  const double lp = x[0] * scale[0];
+  const double se = std::sqrt(std::max(s2 * inv00, 0.0)) * scale[0];
+  if (!(lp < 0.0) || !(se < 0.25 * std::abs(lp))) return std::nullopt;
+  return -1.0 / lp;
 }
 
 ConditionedTrace condition_trace(const Trace& trace, const ConditioningOptions& o) {
@@ -540,7 +718,9 @@ ConditionedTrace condition_trace(const Trace& trace, const ConditioningOptions& 
       rep.notes.push_back("no trim removed: no quiet data (>= 0.5 s) before a control input");
     }
   }
-  // 5. Low-pass.
+  // 5. Low-pass: fc from the fastest mode a reading needs; only channels whose noise calls
+  // for it.
+  std::string lowpass_list;
   if (o.lowpass) {
     const double dt_now = resample ? dt : rep.sampling.median_dt_s;
     std::optional<double> wd = o.dutch_roll_frequency_rad_s;
@@ -548,10 +728,9 @@ ConditionedTrace condition_trace(const Trace& trace, const ConditioningOptions& 
       rep.dutch_roll_frequency_source = "given";
     } else {
       for (std::string_view name : {channels::sideslip, channels::yaw_rate}) {
-        auto it = std::find_if(chans.begin(), chans.end(),
-                               [&](const Channel& c) { return c.name == name; });
-        if (it == chans.end()) continue;
-        wd = estimate_oscillation_frequency_rad_s(it->values, dt_now);
+        const Channel* c = find_channel(chans, name);
+        if (!c) continue;
+        wd = estimate_oscillation_frequency_rad_s(c->values, dt_now);
         if (wd) {
           rep.dutch_roll_frequency_source =
               fmt::format("estimated from {} (periodogram peak)", name);
@@ -559,34 +738,91 @@ ConditionedTrace condition_trace(const Trace& trace, const ConditioningOptions& 
         }
       }
     }
-    double fc = o.fallback_cutoff_hz;
     if (wd) {
       rep.dutch_roll_frequency_rad_s = *wd;
-      fc = o.cutoff_to_dutch_roll_ratio * *wd / (2.0 * kPi);
     } else {
       rep.dutch_roll_frequency_source = "none";
-      rep.notes.push_back(fmt::format("no Dutch-roll frequency: fallback cut-off {} Hz", fc));
     }
+    std::optional<double> tau = o.roll_mode_time_constant_s;
+    if (tau) {
+      rep.roll_mode_source = "given";
+    } else {
+      // on the uniform grid, despiked and trimmed (the trim only moves the constant)
+      tau = estimate_roll_mode_time_constant_s(Trace(time, chans));
+      if (tau) {
+        rep.roll_mode_source = "estimated (roll equation, tau_R = -1/L_p)";
+      } else {
+        tau = o.fallback_roll_mode_time_constant_s;
+        rep.roll_mode_source = "assumed (no estimate from the data: fallback)";
+        rep.notes.push_back(fmt::format(
+            "no roll-mode estimate from the data: tau_R = {:g} s assumed for the cut-off", *tau));
+      }
+    }
+    rep.roll_mode_time_constant_s = *tau;
+    const double f_roll = *tau > 0.0 ? 1.0 / (2.0 * kPi * *tau) : kNaN;
+    const double f_dutch = wd ? *wd / (2.0 * kPi) : kNaN;
+    const bool roll_fastest = !(f_dutch > f_roll);
+    const double f_fast = roll_fastest ? f_roll : f_dutch;
+    const double fc = o.cutoff_to_mode_ratio * f_fast;
     rep.filter_cutoff_hz = fc;
+    rep.cutoff_reason =
+        roll_fastest ? fmt::format(
+                           "fc = {:g} x the roll-mode corner 1/(2 pi tau_R) = {:.4g} Hz (tau_R "
+                           "{:.4g} s, {}){}",
+                           o.cutoff_to_mode_ratio, f_roll, *tau, rep.roll_mode_source,
+                           wd ? fmt::format("; the Dutch roll ({:.4g} Hz) is slower", f_dutch)
+                              : std::string("; no Dutch-roll frequency"))
+                     : fmt::format(
+                           "fc = {:g} x the Dutch-roll frequency {:.4g} Hz ({}); the roll mode "
+                           "({:.4g} Hz, tau_R {:.4g} s, {}) is slower",
+                           o.cutoff_to_mode_ratio, f_dutch, rep.dutch_roll_frequency_source, f_roll,
+                           *tau, rep.roll_mode_source);
+    const double r4 = std::pow(1.0 / o.cutoff_to_mode_ratio, 4);
     rep.filter = fmt::format(
-        "2nd-order Butterworth low-pass, forward-backward (zero phase), fc = {:.4g} Hz{}", fc,
-        wd ? fmt::format(" = {} x f_d", o.cutoff_to_dutch_roll_ratio) : std::string());
+        "2nd-order Butterworth low-pass, forward-backward (zero phase), fc = {:.4g} Hz; error "
+        "on the fastest mode <= {:.2g} in amplitude and phase, zero group delay",
+        fc, r4 / (1.0 - r4));
+    const bool too_fast = !(fc < 0.4 * 0.5 / dt_now);
     for (auto& c : chans) {
       if (std::find(o.lowpass_channels.begin(), o.lowpass_channels.end(), c.name) ==
           o.lowpass_channels.end()) {
         continue;
       }
-      if (lowpass_zero_phase(c.values, dt_now, fc)) {
+      ChannelNoise cn{c.name, c.unit, estimate_noise_sigma(c.values), robust_amplitude(c.values),
+                      false,  {}};
+      if (!(cn.amplitude > 0.0) || !std::isfinite(cn.noise_sigma)) {
+        cn.reason = "flat or too few samples: not filtered";
+      } else if (!(cn.noise_sigma > o.noise_to_signal_threshold * cn.amplitude)) {
+        cn.reason = fmt::format("noise {:.3g} <= {:g} x amplitude {:.4g}: not filtered",
+                                cn.noise_sigma, o.noise_to_signal_threshold, cn.amplitude);
+      } else if (too_fast) {
+        cn.reason = fmt::format(
+            "noise {:.3g} > {:g} x amplitude {:.4g}, but fc {:.4g} Hz >= "
+            "0.4 x Nyquist: not filtered",
+            cn.noise_sigma, o.noise_to_signal_threshold, cn.amplitude, fc);
+        rep.notes.push_back(
+            fmt::format("{} not low-passed: fc {:.4g} Hz >= 0.4 x Nyquist "
+                        "(the readings carry its noise)",
+                        c.name, fc));
+      } else if (lowpass_zero_phase(c.values, dt_now, fc)) {
+        cn.filtered = true;
+        cn.reason = fmt::format("noise {:.3g} > {:g} x amplitude {:.4g}: low-passed",
+                                cn.noise_sigma, o.noise_to_signal_threshold, cn.amplitude);
         rep.filtered = true;
         rep.filtered_channels.push_back(c.name);
+        lowpass_list += (lowpass_list.empty() ? "" : ",") + c.name;
       } else {
-        rep.notes.push_back(
-            fmt::format("{} not low-passed: fc {:.4g} Hz >= 0.4 x Nyquist", c.name, fc));
+        cn.reason = "filter refused (invalid inputs): not filtered";
       }
+      rep.channel_noise.push_back(std::move(cn));
     }
   }
   auto meta = src.metadata();
   meta["conditioned"] = "yes";
+  if (rep.filtered) {
+    meta["lowpass_cutoff_hz"] = fmt::format("{:.9g}", rep.filter_cutoff_hz);
+    meta["lowpass_channels"] = lowpass_list;
+  }
   out.trace = Trace(time, std::move(chans), std::move(meta));
   return out;
 }

@@ -6,6 +6,7 @@
 #include <array>
 #include <charconv>
 #include <cmath>
+#include <cstdint>
 #include <cstring>
 #include <deque>
 #include <fstream>
@@ -47,11 +48,13 @@ constexpr std::array<Token, 14> kTokens{{
     {"s", "s"},
 }};
 
-bool is_blank(char c) {
+// Inlined into the field loop (with a few more callers the compiler stopped doing so by itself:
+// 20 % more instructions per field, measured with callgrind on bench_csv's file).
+[[gnu::always_inline]] inline bool is_blank(char c) {
   return c == ' ' || c == '\t';
 }
 
-std::string_view trim(std::string_view s) {
+[[gnu::always_inline]] inline std::string_view trim(std::string_view s) {
   while (!s.empty() && is_blank(s.front())) s.remove_prefix(1);
   while (!s.empty() && is_blank(s.back())) s.remove_suffix(1);
   return s;
@@ -94,6 +97,286 @@ NumberParse parse_number(std::string_view s, double& out) {
     return NumberParse::missing;
   }
   return NumberParse::not_a_number;
+}
+
+// Decimal comma: "1,25" -> 1.25. A field with a '.' that reads as a number ("1.234": a
+// thousands separator or a decimal point?) is ambiguous; one that does not ("15.12.2026") is
+// text.
+enum class CommaParse { ok, missing, not_a_number, infinite, ambiguous_point };
+static_assert(static_cast<int>(CommaParse::ok) == static_cast<int>(NumberParse::ok) &&
+              static_cast<int>(CommaParse::missing) == static_cast<int>(NumberParse::missing) &&
+              static_cast<int>(CommaParse::not_a_number) ==
+                  static_cast<int>(NumberParse::not_a_number) &&
+              static_cast<int>(CommaParse::infinite) == static_cast<int>(NumberParse::infinite));
+
+CommaParse parse_number_decimal_comma(std::string_view s, double& out, std::string& scratch) {
+  const auto as = [](NumberParse r) {
+    switch (r) {
+      case NumberParse::ok:
+        return CommaParse::ok;
+      case NumberParse::missing:
+        return CommaParse::missing;
+      case NumberParse::infinite:
+        return CommaParse::infinite;
+      case NumberParse::not_a_number:
+        break;
+    }
+    return CommaParse::not_a_number;
+  };
+  if (s.find('.') != std::string_view::npos) {
+    const auto r = parse_number(s, out);
+    if (r == NumberParse::ok || r == NumberParse::infinite) {
+      out = std::numeric_limits<double>::quiet_NaN();
+      return CommaParse::ambiguous_point;
+    }
+    return as(r);
+  }
+  const auto comma = s.find(',');
+  if (comma == std::string_view::npos) return as(parse_number(s, out));
+  if (s.find(',', comma + 1) != std::string_view::npos) return CommaParse::not_a_number;
+  scratch.assign(s);
+  scratch[comma] = '.';
+  return as(parse_number(scratch, out));
+}
+
+// "1,25", "-0,5e-3": a number once its one comma is a point.
+bool looks_like_decimal_comma(std::string_view s) {
+  const auto comma = s.find(',');
+  if (comma == std::string_view::npos || s.find(',', comma + 1) != std::string_view::npos ||
+      s.find('.') != std::string_view::npos) {
+    return false;
+  }
+  std::string copy(s);
+  copy[comma] = '.';
+  double v = 0.0;
+  return parse_number(copy, v) == NumberParse::ok;
+}
+
+// Time stamps (csv.hpp): whole seconds since the format's epoch (IRIG: the start of the year;
+// ISO 8601: 1970-01-01T00:00:00Z, or the unnamed zone of zoneless stamps) and the fraction.
+struct TimeStamp {
+  std::int64_t whole_s = 0;
+  double fraction_s = 0.0;  // [0, 1)
+  bool zoned = false;       // ISO 8601: a zone was given
+};
+
+bool is_digit(char c) {
+  return c >= '0' && c <= '9';
+}
+
+// Exactly `n` digits at `pos`; advances pos.
+bool read_fixed_digits(std::string_view s, std::size_t& pos, std::size_t n, int& out) {
+  if (pos + n > s.size()) return false;
+  int v = 0;
+  for (std::size_t i = 0; i < n; ++i) {
+    if (!is_digit(s[pos + i])) return false;
+    v = v * 10 + (s[pos + i] - '0');
+  }
+  out = v;
+  pos += n;
+  return true;
+}
+
+bool expect_char(std::string_view s, std::size_t& pos, char c) {
+  if (pos >= s.size() || s[pos] != c) return false;
+  ++pos;
+  return true;
+}
+
+// ".350" or ",350" at pos (optional): the fraction of a second; false when the separator has
+// no digit after it. The first 15 digits count (1e-15 s); more are read and ignored.
+bool read_fraction(std::string_view s, std::size_t& pos, double& out) {
+  out = 0.0;
+  if (pos >= s.size() || (s[pos] != '.' && s[pos] != ',')) return true;
+  ++pos;
+  const std::size_t start = pos;
+  std::int64_t digits = 0;
+  double scale = 1.0;
+  while (pos < s.size() && is_digit(s[pos])) {
+    if (pos - start < 15) {
+      digits = digits * 10 + (s[pos] - '0');
+      scale *= 10.0;
+    }
+    ++pos;
+  }
+  if (pos == start) return false;
+  out = static_cast<double>(digits) / scale;  // both exact: the nearest double of the decimal
+  return true;
+}
+
+// Hours, minutes, seconds and fraction "hh:mm:ss[.sss]" at pos.
+bool read_clock(std::string_view s, std::size_t& pos, std::int64_t& seconds, double& fraction,
+                std::string& why) {
+  int h = 0, m = 0, sec = 0;
+  if (!read_fixed_digits(s, pos, 2, h) || !expect_char(s, pos, ':') ||
+      !read_fixed_digits(s, pos, 2, m) || !expect_char(s, pos, ':') ||
+      !read_fixed_digits(s, pos, 2, sec)) {
+    why = "expected hh:mm:ss after the date";
+    return false;
+  }
+  if (!read_fraction(s, pos, fraction)) {
+    why = "no digit after the decimal separator of the seconds";
+    return false;
+  }
+  if (h > 23) why = fmt::format("hour {} is not 0-23", h);
+  if (m > 59) why = fmt::format("minute {} is not 0-59", m);
+  if (sec > 59) why = fmt::format("second {} is not 0-59", sec);
+  if (!why.empty()) return false;
+  seconds = std::int64_t{h} * 3600 + std::int64_t{m} * 60 + sec;
+  return true;
+}
+
+// IRIG time of year "ddd:hh:mm:ss[.sss]".
+bool parse_irig_stamp(std::string_view s, TimeStamp& out, std::string& why) {
+  why.clear();
+  std::size_t pos = 0;
+  int day = 0;
+  while (pos < s.size() && pos < 3 && is_digit(s[pos])) day = day * 10 + (s[pos++] - '0');
+  if (pos == 0 || !expect_char(s, pos, ':')) {
+    why = "expected ddd:hh:mm:ss.sss (day of year, hours, minutes, seconds)";
+    return false;
+  }
+  std::int64_t clock = 0;
+  if (!read_clock(s, pos, clock, out.fraction_s, why)) {
+    if (why == "expected hh:mm:ss after the date") {
+      why = "expected ddd:hh:mm:ss.sss (day of year, hours, minutes, seconds)";
+    }
+    return false;
+  }
+  if (pos != s.size()) {
+    why = fmt::format("unexpected '{}' after the seconds", s.substr(pos));
+    return false;
+  }
+  if (day < 1 || day > 366) {
+    why = fmt::format("day of year {} is not 1-366", day);
+    return false;
+  }
+  out.whole_s = std::int64_t{day - 1} * 86400 + clock;
+  out.zoned = false;
+  return true;
+}
+
+// Days from 1970-01-01 of a proleptic Gregorian date (H. Hinnant, "chrono-compatible low-level
+// date algorithms", days_from_civil).
+std::int64_t days_from_civil(int y, int m, int d) {
+  y -= m <= 2 ? 1 : 0;
+  const std::int64_t era = (y >= 0 ? y : y - 399) / 400;
+  const auto yoe = static_cast<unsigned>(y - era * 400);
+  const unsigned doy =
+      (153 * static_cast<unsigned>(m > 2 ? m - 3 : m + 9) + 2) / 5 + static_cast<unsigned>(d) - 1;
+  const unsigned doe = yoe * 365 + yoe / 4 - yoe / 100 + doy;
+  return era * 146097 + static_cast<std::int64_t>(doe) - 719468;
+}
+
+int days_in_month(int y, int m) {
+  static constexpr std::array<int, 12> kDays{31, 28, 31, 30, 31, 30, 31, 31, 30, 31, 30, 31};
+  const bool leap = (y % 4 == 0 && y % 100 != 0) || y % 400 == 0;
+  return m == 2 && leap ? 29 : kDays[static_cast<std::size_t>(m - 1)];
+}
+
+// ISO 8601 "yyyy-mm-ddThh:mm:ss[.sss][Z|+hh:mm|+hhmm|+hh]" ('T', 't' or one blank).
+bool parse_iso8601_stamp(std::string_view s, TimeStamp& out, std::string& why) {
+  why.clear();
+  std::size_t pos = 0;
+  int y = 0, mo = 0, d = 0;
+  if (!read_fixed_digits(s, pos, 4, y) || !expect_char(s, pos, '-') ||
+      !read_fixed_digits(s, pos, 2, mo) || !expect_char(s, pos, '-') ||
+      !read_fixed_digits(s, pos, 2, d)) {
+    why = "expected yyyy-mm-ddThh:mm:ss.sss";
+    return false;
+  }
+  if (mo < 1 || mo > 12) {
+    why = fmt::format("month {} is not 1-12", mo);
+    return false;
+  }
+  if (d < 1 || d > days_in_month(y, mo)) {
+    why = fmt::format("day {} is not 1-{} ({:04}-{:02})", d, days_in_month(y, mo), y, mo);
+    return false;
+  }
+  if (pos >= s.size() || (s[pos] != 'T' && s[pos] != 't' && s[pos] != ' ')) {
+    why = "expected 'T' and hh:mm:ss after the date";
+    return false;
+  }
+  ++pos;
+  std::int64_t clock = 0;
+  if (!read_clock(s, pos, clock, out.fraction_s, why)) return false;
+  std::int64_t offset_s = 0;
+  out.zoned = false;
+  if (pos < s.size()) {
+    if (s[pos] == 'Z' || s[pos] == 'z') {
+      ++pos;
+      out.zoned = true;
+    } else if (s[pos] == '+' || s[pos] == '-') {
+      const int sign = s[pos] == '-' ? -1 : 1;
+      ++pos;
+      int zh = 0, zm = 0;
+      if (!read_fixed_digits(s, pos, 2, zh)) {
+        why = "expected a zone Z, +hh:mm, +hhmm or +hh";
+        return false;
+      }
+      if (pos < s.size()) {
+        (void)expect_char(s, pos, ':');
+        if (!read_fixed_digits(s, pos, 2, zm)) {
+          why = "expected a zone Z, +hh:mm, +hhmm or +hh";
+          return false;
+        }
+      }
+      if (zh > 23 || zm > 59) {
+        why = fmt::format("zone offset {:02}:{:02} is out of range", zh, zm);
+        return false;
+      }
+      offset_s = sign * (std::int64_t{zh} * 3600 + std::int64_t{zm} * 60);
+      out.zoned = true;
+    }
+  }
+  if (pos != s.size()) {
+    why = fmt::format("unexpected '{}' after the time", s.substr(pos));
+    return false;
+  }
+  out.whole_s = days_from_civil(y, mo, d) * 86400 + clock - offset_s;
+  return true;
+}
+
+// The stamp format `s` was probably meant in (for messages), from its shape.
+std::optional<CsvTimeFormat> stamp_shape(std::string_view s) {
+  if (s.size() >= 5 && is_digit(s[0]) && is_digit(s[1]) && is_digit(s[2]) && is_digit(s[3]) &&
+      s[4] == '-') {
+    return CsvTimeFormat::iso8601;
+  }
+  const auto colon = s.find(':');
+  if (colon != std::string_view::npos && colon > 0 && colon <= 3 &&
+      std::all_of(s.begin(), s.begin() + static_cast<std::ptrdiff_t>(colon), is_digit)) {
+    return CsvTimeFormat::irig;
+  }
+  return std::nullopt;
+}
+
+bool is_stamp(std::string_view s) {
+  TimeStamp ts;
+  std::string why;
+  return parse_irig_stamp(s, ts, why) || parse_iso8601_stamp(s, ts, why);
+}
+
+std::string_view stamp_format_title(CsvTimeFormat f) {
+  return f == CsvTimeFormat::irig ? "IRIG" : "ISO 8601";
+}
+
+// "'1,25' is not a number" and a hint.
+std::string not_a_number_message(std::string_view text, char delimiter, char decimal) {
+  std::string msg = fmt::format("'{}' is not a number", text);
+  if (decimal == '.' && delimiter != ',' && looks_like_decimal_comma(text)) {
+    msg += " (a decimal comma? give csv.decimal = \",\" in the trace description)";
+  } else if (is_stamp(text)) {
+    msg += fmt::format(" (an {} time stamp)", stamp_format_title(*stamp_shape(text)));
+  }
+  return msg;
+}
+
+constexpr std::size_t kKeptTextBytes = 64;
+
+std::string kept_text(std::string_view text) {
+  if (text.size() <= kKeptTextBytes) return std::string(text);
+  return std::string(text.substr(0, kKeptTextBytes)) + "...";
 }
 
 // Reads the stream in chunks and hands out one line at a time (without the line end).
@@ -189,7 +472,13 @@ class Parser {
   Parser(std::istream& in, const CsvReadOptions& options)
       : options_(options),
         source_(options.source_name.empty() ? std::string("<stream>") : options.source_name),
-        reader_(in, options.max_line_bytes == 0 ? 1 : options.max_line_bytes, source_) {}
+        reader_(in, options.max_line_bytes == 0 ? 1 : options.max_line_bytes, source_),
+        decimal_comma_(options.decimal_separator == ','),
+        time_format_(options.time_format) {
+    if (options.decimal_separator != '.' && options.decimal_separator != ',') {
+      throw std::invalid_argument("CsvReadOptions::decimal_separator must be '.' or ','");
+    }
+  }
 
   CsvTable run();
 
@@ -296,8 +585,50 @@ class Parser {
 
   void parse_header(std::string_view line, long line_no);
   bool try_unit_row(const std::vector<Field>& fields, long line_no);
+  template <bool kDecimalComma>
   void parse_data_row(std::string_view line, long line_no);
   void reserve_columns(std::size_t first_line_bytes);
+  // The time of a row: numbers inline, anything else (the first row, time stamps, errors) in
+  // time_value_general.
+  template <bool kDecimalComma>
+  double time_value(std::string_view text, const Field& f, std::string_view line, long line_no,
+                    const CsvColumn& col) {
+    double v = 0.0;
+    if (time_format_ == CsvTimeFormat::number &&
+        number_in<kDecimalComma>(text, v) == CommaParse::ok) {
+      return v;
+    }
+    return time_value_general(text, f, line, line_no, col);
+  }
+  double time_value_general(std::string_view text, const Field& f, std::string_view line,
+                            long line_no, const CsvColumn& col);
+  void check_time_order(double v, const Field& f, long line_no, const CsvColumn& col) {
+    if (have_time_ && !(v > last_time_)) fail_time_order(v, f, line_no, col);
+    have_time_ = true;
+    last_time_ = v;
+    last_time_line_ = line_no;
+  }
+  [[noreturn]] void fail_time_order(double v, const Field& f, long line_no,
+                                    const CsvColumn& col) const;
+
+  // A number in this file's decimal convention (see CommaParse for the comma).
+  template <bool kDecimalComma>
+  CommaParse number_in(std::string_view text, double& v) {
+    if constexpr (kDecimalComma) {
+      return parse_number_decimal_comma(text, v, comma_scratch_);
+    } else {
+      return static_cast<CommaParse>(parse_number(text, v));  // the same enumerators
+    }
+  }
+  CommaParse number(std::string_view text, double& v) {
+    return decimal_comma_ ? number_in<true>(text, v) : number_in<false>(text, v);
+  }
+  [[noreturn]] void fail_ambiguous_point(long line_no, const Field& f, const CsvColumn& col) const {
+    fail(line_no, f.column, col.header,
+         fmt::format("'{}' has a '.' in a file read with decimal comma (csv.decimal = \",\"): "
+                     "a thousands separator or a decimal point? Ambiguous: not read",
+                     f.text));
+  }
 
   const CsvReadOptions& options_;
   std::string source_;
@@ -311,6 +642,11 @@ class Parser {
   bool have_time_ = false;
   double last_time_ = 0.0;
   long last_time_line_ = 0;
+  bool decimal_comma_ = false;
+  std::string comma_scratch_;
+  CsvTimeFormat time_format_ = CsvTimeFormat::automatic;  // decided on the first row
+  std::size_t time_index_ = std::numeric_limits<std::size_t>::max();
+  TimeStamp time_origin_;
 };
 
 void Parser::parse_header(std::string_view line, long line_no) {
@@ -370,10 +706,18 @@ void Parser::parse_header(std::string_view line, long line_no) {
     }
     table_.columns.push_back(std::move(col));
   }
+  if (decimal_comma_ && delimiter_ == ',') {
+    fail(line_no, 1, "",
+         "decimal comma (csv.decimal = \",\") with ',' between the fields is ambiguous: such a "
+         "file needs ';' or TAB as its delimiter");
+  }
+  table_.decimal_separator = options_.decimal_separator;
   for (std::size_t k = 0; k < table_.columns.size(); ++k) {
     bool is_time = false;
-    for (const auto& n : options_.time_column_names)
-      is_time = is_time || iequals(table_.columns[k].name, n);
+    for (const auto& n : options_.time_column_names) {
+      is_time =
+          is_time || iequals(table_.columns[k].name, n) || iequals(table_.columns[k].header, n);
+    }
     if (!is_time) continue;
     if (table_.time_column) {
       const auto& first_time = table_.columns[*table_.time_column];
@@ -381,6 +725,8 @@ void Parser::parse_header(std::string_view line, long line_no) {
            fmt::format("a second time column (first: '{}')", first_time.header));
     }
     table_.time_column = k;
+    time_index_ = k;
+    if (time_format_ != CsvTimeFormat::automatic) table_.time_format = time_format_;
   }
 }
 
@@ -388,9 +734,14 @@ bool Parser::try_unit_row(const std::vector<Field>& fields, long line_no) {
   bool any_text = false;
   for (const auto& f : fields) {
     double v = 0.0;
-    const auto r = parse_number(f.text, v);
-    if (r == NumberParse::ok || r == NumberParse::infinite) return false;
-    if (r == NumberParse::not_a_number) any_text = true;
+    const auto r = number(f.text, v);
+    if (r == CommaParse::ok || r == CommaParse::infinite || r == CommaParse::ambiguous_point) {
+      return false;
+    }
+    if (r == CommaParse::not_a_number) {
+      if (is_stamp(f.text)) return false;  // data: a time column of stamps
+      any_text = true;
+    }
   }
   if (!any_text) return false;
   std::size_t n = fields.size();
@@ -435,6 +786,7 @@ void Parser::reserve_columns(std::size_t first_line_bytes) {
   for (auto& c : table_.columns) c.values.reserve(capped);
 }
 
+template <bool kDecimalComma>
 void Parser::parse_data_row(std::string_view line, long line_no) {
   split(line, line_no, fields_);
   const std::size_t ncol = table_.columns.size();
@@ -451,38 +803,148 @@ void Parser::parse_data_row(std::string_view line, long line_no) {
     fail(line_no, fields_[ncol].column, "",
          fmt::format("row has {} fields, the header has {}", n, ncol));
   }
+  bool text_in_row = false;
   for (std::size_t k = 0; k < ncol; ++k) {
     auto& col = table_.columns[k];
     const auto& f = fields_[k];
+    const std::string_view text = f.quoted ? trim(f.text) : f.text;
     double v = 0.0;
-    switch (parse_number(f.quoted ? trim(f.text) : f.text, v)) {
-      case NumberParse::ok:
+    if (k == time_index_) {
+      v = time_value<kDecimalComma>(text, f, line, line_no, col);
+      check_time_order(v, f, line_no, col);
+      col.values.push_back(v);
+      continue;
+    }
+    if (col.text) {  // a text column: not read
+      v = std::numeric_limits<double>::quiet_NaN();
+      if (!text.empty()) {
+        text_in_row = true;
+        if (!is_missing_token(text)) ++col.text_count;
+      }
+      col.values.push_back(v);
+      continue;
+    }
+    switch (number_in<kDecimalComma>(text, v)) {
+      case CommaParse::ok:
         break;
-      case NumberParse::missing:
+      case CommaParse::missing:
         if (col.missing_count++ == 0) col.first_missing_line = line_no;
         break;
-      case NumberParse::infinite:
+      case CommaParse::infinite:
         fail(line_no, f.column, col.header,
              fmt::format("'{}' is infinite or out of range", f.text));
-      case NumberParse::not_a_number:
+      case CommaParse::ambiguous_point:
+        fail_ambiguous_point(line_no, f, col);
+      case CommaParse::not_a_number:
+        // Kept for whoever needs the column as numbers (text_field_error); the first
+        // non-missing field decides whether the column is text.
         check_binary(line, line_no);
-        fail(line_no, f.column, col.header, fmt::format("'{}' is not a number", f.text));
-    }
-    if (table_.time_column && *table_.time_column == k) {
-      if (std::isnan(v)) fail(line_no, f.column, col.header, "missing time value");
-      if (have_time_ && !(v > last_time_)) {
-        fail(line_no, f.column, col.header,
-             v == last_time_
-                 ? fmt::format("duplicate time {} (same as line {})", f.text, last_time_line_)
-                 : fmt::format("time decreases from {} (line {}) to {}", last_time_,
-                               last_time_line_, f.text));
-      }
-      have_time_ = true;
-      last_time_ = v;
-      last_time_line_ = line_no;
+        if (col.text_count++ == 0) {
+          col.first_text_line = line_no;
+          col.first_text_column = f.column;
+          col.first_text = kept_text(f.text);
+        }
+        if (col.missing_count == col.values.size()) col.text = true;
+        v = std::numeric_limits<double>::quiet_NaN();
+        break;
     }
     col.values.push_back(v);
   }
+  if (text_in_row) check_binary(line, line_no);
+}
+
+double Parser::time_value_general(std::string_view text, const Field& f, std::string_view line,
+                                  long line_no, const CsvColumn& col) {
+  if (time_format_ == CsvTimeFormat::automatic) {
+    // The first time field decides: a number, else an IRIG stamp, else an ISO 8601 stamp.
+    double v = 0.0;
+    TimeStamp ts;
+    std::string why;
+    const auto r = number(text, v);
+    if (r == CommaParse::ok || r == CommaParse::infinite || r == CommaParse::ambiguous_point ||
+        r == CommaParse::missing) {
+      time_format_ = CsvTimeFormat::number;
+    } else if (parse_irig_stamp(text, ts, why)) {
+      time_format_ = CsvTimeFormat::irig;
+    } else if (parse_iso8601_stamp(text, ts, why)) {
+      time_format_ = CsvTimeFormat::iso8601;
+    } else {
+      check_binary(line, line_no);
+      const auto shape = stamp_shape(text);
+      if (shape) {
+        const bool irig = *shape == CsvTimeFormat::irig;
+        (void)(irig ? parse_irig_stamp(text, ts, why) : parse_iso8601_stamp(text, ts, why));
+        fail(line_no, f.column, col.header,
+             fmt::format("'{}' is not an {} time stamp: {}", f.text, stamp_format_title(*shape),
+                         why));
+      }
+      fail(line_no, f.column, col.header,
+           fmt::format("{}; time must be numbers, IRIG time stamps (ddd:hh:mm:ss.sss) or ISO "
+                       "8601 date-times (yyyy-mm-ddThh:mm:ss.sssZ)",
+                       not_a_number_message(f.text, delimiter_, options_.decimal_separator)));
+    }
+    table_.time_format = time_format_;
+  }
+  if (time_format_ == CsvTimeFormat::number) {
+    double v = 0.0;
+    switch (number(text, v)) {
+      case CommaParse::ok:
+        return v;
+      case CommaParse::missing:
+        fail(line_no, f.column, col.header, "missing time value");
+      case CommaParse::infinite:
+        fail(line_no, f.column, col.header,
+             fmt::format("'{}' is infinite or out of range", f.text));
+      case CommaParse::ambiguous_point:
+        fail_ambiguous_point(line_no, f, col);
+      case CommaParse::not_a_number:
+        break;
+    }
+    check_binary(line, line_no);
+    fail(line_no, f.column, col.header,
+         not_a_number_message(f.text, delimiter_, options_.decimal_separator));
+  }
+  if (is_missing_token(text)) fail(line_no, f.column, col.header, "missing time value");
+  TimeStamp ts;
+  std::string why;
+  const bool irig = time_format_ == CsvTimeFormat::irig;
+  if (!(irig ? parse_irig_stamp(text, ts, why) : parse_iso8601_stamp(text, ts, why))) {
+    check_binary(line, line_no);
+    fail(line_no, f.column, col.header,
+         fmt::format("'{}' is not an {} time stamp: {}", f.text, stamp_format_title(time_format_),
+                     why));
+  }
+  if (table_.time_origin_line == 0) {
+    time_origin_ = ts;
+    table_.time_origin = kept_text(text);
+    table_.time_origin_line = line_no;
+  } else if (ts.zoned != time_origin_.zoned) {
+    fail(line_no, f.column, col.header,
+         fmt::format("'{}' has {} time zone, the first time stamp ('{}', line {}) {}", f.text,
+                     ts.zoned ? "a" : "no", table_.time_origin, table_.time_origin_line,
+                     time_origin_.zoned ? "has one" : "has none"));
+  }
+  // Exact: the whole seconds subtracted as integers, the fractions apart.
+  return static_cast<double>(ts.whole_s - time_origin_.whole_s) +
+         (ts.fraction_s - time_origin_.fraction_s);
+}
+
+void Parser::fail_time_order(double v, const Field& f, long line_no, const CsvColumn& col) const {
+  if (v == last_time_) {
+    fail(line_no, f.column, col.header,
+         fmt::format("duplicate time {} (same as line {})", f.text, last_time_line_));
+  }
+  if (time_format_ == CsvTimeFormat::number) {
+    fail(
+        line_no, f.column, col.header,
+        fmt::format("time decreases from {} (line {}) to {}", last_time_, last_time_line_, f.text));
+  }
+  fail(line_no, f.column, col.header,
+       fmt::format("time decreases: '{}' is {} s before the time stamp of line {}{}", f.text,
+                   last_time_ - v, last_time_line_,
+                   time_format_ == CsvTimeFormat::irig
+                       ? " (IRIG time has no year: a record across New Year cannot be read)"
+                       : ""));
 }
 
 CsvTable Parser::run() {
@@ -526,7 +988,11 @@ CsvTable Parser::run() {
       table_.first_data_line = line_no;
       reserve_columns(line.size());
     }
-    parse_data_row(line, line_no);
+    if (decimal_comma_) {
+      parse_data_row<true>(line, line_no);
+    } else {
+      parse_data_row<false>(line, line_no);
+    }
   }
   table_.last_line = reader_.line_number();
   if (table_.first_data_line == 0) {
@@ -646,6 +1112,73 @@ std::optional<std::string> normalise_header_unit(std::string_view text) {
   return std::nullopt;
 }
 
+std::string_view csv_time_format_name(CsvTimeFormat f) {
+  switch (f) {
+    case CsvTimeFormat::automatic:
+      return "auto";
+    case CsvTimeFormat::number:
+      return "number";
+    case CsvTimeFormat::irig:
+      return "irig";
+    case CsvTimeFormat::iso8601:
+      return "iso8601";
+  }
+  return "auto";
+}
+
+std::optional<CsvTimeFormat> parse_csv_time_format(std::string_view name) {
+  for (auto f : {CsvTimeFormat::automatic, CsvTimeFormat::number, CsvTimeFormat::irig,
+                 CsvTimeFormat::iso8601}) {
+    if (csv_time_format_name(f) == name) return f;
+  }
+  return std::nullopt;
+}
+
+InputError text_field_error(const CsvTable& table, const CsvColumn& column, std::string_view use) {
+  std::string msg =
+      not_a_number_message(column.first_text, table.delimiter, table.decimal_separator);
+  if (column.text) {
+    msg = fmt::format("column '{}' holds text, not numbers: {}", column.header, msg);
+  }
+  if (!use.empty()) msg += fmt::format(" ({})", use);
+  return InputError({table.source, column.first_text_line, column.first_text_column, column.header},
+                    msg);
+}
+
+bool text_is_decimal_comma(const CsvTable& table, const CsvColumn& column) {
+  return column.holds_text() && table.decimal_separator == '.' && table.delimiter != ',' &&
+         looks_like_decimal_comma(column.first_text);
+}
+
+std::map<std::string, std::string> csv_reading_notes(const CsvTable& table,
+                                                     const std::vector<std::size_t>& skipped) {
+  std::map<std::string, std::string> notes;
+  std::string text;
+  for (const auto k : skipped) {
+    const auto& c = table.columns[k];
+    if (!c.holds_text()) continue;
+    text += text.empty() ? "" : "; ";
+    text += c.text ? fmt::format("'{}' ('{}' at line {}, {} text field{})", c.header, c.first_text,
+                                 c.first_text_line, c.text_count, c.text_count == 1 ? "" : "s")
+                   : fmt::format("'{}' (numbers with text: '{}' at line {}, {} text field{})",
+                                 c.header, c.first_text, c.first_text_line, c.text_count,
+                                 c.text_count == 1 ? "" : "s");
+  }
+  if (!text.empty()) notes["text_columns"] = "text columns not read: " + text;
+  if (table.time_column && table.time_format != CsvTimeFormat::number) {
+    const auto& tc = table.columns[*table.time_column];
+    notes["time_base"] = fmt::format(
+        "time from {} time stamps ({}) in column '{}': 0 s at '{}' (line {}){}",
+        stamp_format_title(table.time_format),
+        table.time_format == CsvTimeFormat::irig ? "day of year:hh:mm:ss" : "date and time",
+        tc.header, table.time_origin, table.time_origin_line,
+        tc.unit_given && tc.unit != "s"
+            ? fmt::format("; the header's unit '{}' does not apply to stamps", tc.unit)
+            : std::string());
+  }
+  return notes;
+}
+
 CsvTable read_csv(std::istream& in, const CsvReadOptions& options) {
   Parser parser(in, options);
   return parser.run();
@@ -678,7 +1211,9 @@ Trace table_to_trace(CsvTable table) {
     }
   }
   double to_s = 1.0;
-  if (tcol.unit_given) {
+  if (table.time_format != CsvTimeFormat::number) {
+    // Time stamps: seconds from the first sample already.
+  } else if (tcol.unit_given) {
     const auto info = lookup_unit(tcol.unit);
     if (!info || info->dimension != Dimension::time) {
       throw InputError({table.source, table.header_line, tcol.header_column, tcol.header},
@@ -702,11 +1237,18 @@ Trace table_to_trace(CsvTable table) {
   }
   std::vector<Channel> channels;
   channels.reserve(table.columns.size());
+  std::vector<std::size_t> skipped;
   for (std::size_t k = 0; k < table.columns.size(); ++k) {
     if (k == tk) continue;
     auto& c = table.columns[k];
+    if (c.text && !text_is_decimal_comma(table, c)) {
+      skipped.push_back(k);
+      continue;
+    }
+    if (c.holds_text()) throw text_field_error(table, c, "");
     channels.push_back({std::move(c.name), std::move(c.unit), std::move(c.values)});
   }
+  for (auto& [key, note] : csv_reading_notes(table, skipped)) metadata["note." + key] = note;
   if (!metadata.contains("source")) metadata["source"] = table.source;
   return Trace(std::move(time), std::move(channels), std::move(metadata));
 }

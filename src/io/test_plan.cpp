@@ -17,21 +17,14 @@ std::vector<ManeuverSpec> parse_test_plan(const toml::array& plan, const std::st
   std::set<std::string> ids;
   std::size_t index = 0;
   for (const auto& node : plan) {
-    const std::string path = fmt::format("{}[{}]", key, index++);
-    const auto& t = reading::expect_table(node, file, path);
-    auto reader = [&](const std::string& at) {
-      return reading::TableReader(t, file, at,
-                                  {"id", "kind", "purpose", "magnitude_deg", "start_s", "hold_s",
-                                   "second_hold_s", "initial_bank_deg", "stop_bank_change_deg",
-                                   "duration_s", "note", "magnitude_fraction_of_travel",
-                                   "hold_roll_time_constants", "duration_dutch_roll_periods"});
-    };
+    const auto& t = reading::expect_table(node, file, fmt::format("{}[{}]", key, index));
     // Keys are named by the entry's id ("test_plan.aileron_step_20.hold_s"), as case files
     // name conditions and configurations; by its index while the id itself is in question.
-    std::string at = path;
-    if (const auto* idn = t.get("id"); idn && idn->is_string() && is_safe_id(**idn->as_string()))
-      at = fmt::format("{}.{}", key, **idn->as_string());
-    const auto r = reader(at);
+    const reading::TableReader r(t, file, reading::element_path(key, t, index++, "id", is_safe_id),
+                                 {"id", "kind", "purpose", "magnitude_deg", "start_s", "hold_s",
+                                  "second_hold_s", "initial_bank_deg", "stop_bank_change_deg",
+                                  "duration_s", "note", "magnitude_fraction_of_travel",
+                                  "hold_roll_time_constants", "duration_dutch_roll_periods"});
     ManeuverSpec m;
     m.id = r.string("id");
     if (!is_safe_id(m.id)) {
@@ -58,12 +51,8 @@ std::vector<ManeuverSpec> parse_test_plan(const toml::array& plan, const std::st
                          "large_roll, small_roll, excitation, custom)",
                          purpose));
     }
-    auto finite = [&](std::string_view k, double v) {
-      if (!std::isfinite(v)) r.fail(*r.find(k), k, "must be a finite number");
-      return v;
-    };
     const bool release = m.kind == ManeuverKind::bank_release;
-    const auto fraction = r.optional_number("magnitude_fraction_of_travel");
+    const auto fraction = r.optional_finite_number("magnitude_fraction_of_travel");
     if (fraction) {
       if (release) {
         r.fail(*r.find("magnitude_fraction_of_travel"), "magnitude_fraction_of_travel",
@@ -78,12 +67,12 @@ std::vector<ManeuverSpec> parse_test_plan(const toml::array& plan, const std::st
                fmt::format("{} is not a fraction of the travel in [-1, 0) or (0, 1]", *fraction));
       }
       m.magnitude_fraction_of_travel = *fraction;
-    } else if (auto v = r.optional_number("magnitude_deg")) {
+    } else if (auto v = r.optional_finite_number("magnitude_deg")) {
       if (release) {
         r.fail(*r.find("magnitude_deg"), "magnitude_deg",
                "a bank-release has no control magnitude; use initial_bank_deg");
       }
-      m.magnitude_deg = finite("magnitude_deg", *v);
+      m.magnitude_deg = *v;
       if (!(std::abs(m.magnitude_deg) <= kMaxManeuverMagnitude_deg)) {
         r.fail(*r.find("magnitude_deg"), "magnitude_deg",
                fmt::format("{} deg is outside [-{}, {}] deg", m.magnitude_deg,
@@ -92,8 +81,8 @@ std::vector<ManeuverSpec> parse_test_plan(const toml::array& plan, const std::st
     } else if (!release) {
       r.missing("magnitude_deg");
     }
-    if (auto v = r.optional_number("start_s")) {
-      m.start_s = finite("start_s", *v);
+    if (auto v = r.optional_finite_number("start_s")) {
+      m.start_s = *v;
       if (m.start_s < 0) r.fail(*r.find("start_s"), "start_s", "must be >= 0");
     }
     const bool timed =
@@ -103,7 +92,7 @@ std::vector<ManeuverSpec> parse_test_plan(const toml::array& plan, const std::st
         m.kind == ManeuverKind::rudder_doublet || m.kind == ManeuverKind::aileron_doublet;
     const bool pulse =
         m.kind == ManeuverKind::rudder_pulse || m.kind == ManeuverKind::aileron_pulse;
-    const auto hold_tau = r.optional_number("hold_roll_time_constants");
+    const auto hold_tau = r.optional_finite_number("hold_roll_time_constants");
     if (hold_tau) {
       if (!pulse) {
         r.fail(*r.find("hold_roll_time_constants"), "hold_roll_time_constants",
@@ -119,7 +108,8 @@ std::vector<ManeuverSpec> parse_test_plan(const toml::array& plan, const std::st
       }
       m.hold_roll_time_constants = *hold_tau;
     } else if (auto v = r.optional_number("hold_s")) {
-      if (std::isnan(*v) || !(*v > 0)) r.fail(*r.find("hold_s"), "hold_s", "must be > 0");
+      if (std::isnan(*v)) r.fail(*r.find("hold_s"), "hold_s", "expected a number or inf, got nan");
+      if (!(*v > 0)) r.fail(*r.find("hold_s"), "hold_s", "must be > 0");
       if (timed && std::isinf(*v)) {
         r.fail(*r.find("hold_s"), "hold_s", "a pulse or doublet needs a finite hold time");
       }
@@ -131,17 +121,17 @@ std::vector<ManeuverSpec> parse_test_plan(const toml::array& plan, const std::st
     } else if (timed) {
       r.missing("hold_s");
     }
-    if (auto v = r.optional_number("second_hold_s")) {
+    if (auto v = r.optional_finite_number("second_hold_s")) {
       if (!doublet) {
         r.fail(*r.find("second_hold_s"), "second_hold_s", "only doublets have a second hold");
       }
-      m.second_hold_s = finite("second_hold_s", *v);
+      m.second_hold_s = *v;
       if (!(m.second_hold_s > 0)) r.fail(*r.find("second_hold_s"), "second_hold_s", "must be > 0");
     } else if (doublet) {
       r.missing("second_hold_s");
     }
-    if (auto v = r.optional_number("initial_bank_deg")) {
-      m.initial_bank_deg = finite("initial_bank_deg", *v);
+    if (auto v = r.optional_finite_number("initial_bank_deg")) {
+      m.initial_bank_deg = *v;
       if (!(std::abs(m.initial_bank_deg) <= kMaxManeuverMagnitude_deg)) {
         r.fail(*r.find("initial_bank_deg"), "initial_bank_deg",
                fmt::format("{} deg is outside [-{}, {}] deg", m.initial_bank_deg,
@@ -150,11 +140,11 @@ std::vector<ManeuverSpec> parse_test_plan(const toml::array& plan, const std::st
     } else if (release) {
       r.missing("initial_bank_deg");
     }
-    if (auto v = r.optional_number("stop_bank_change_deg")) {
-      m.stop_bank_change_deg = finite("stop_bank_change_deg", *v);
+    if (auto v = r.optional_finite_number("stop_bank_change_deg")) {
+      m.stop_bank_change_deg = *v;
       if (!(*v > 0)) r.fail(*r.find("stop_bank_change_deg"), "stop_bank_change_deg", "must be > 0");
     }
-    const auto periods = r.optional_number("duration_dutch_roll_periods");
+    const auto periods = r.optional_finite_number("duration_dutch_roll_periods");
     if (periods) {
       if (!(*periods > 0.0 && *periods <= 100.0)) {
         r.fail(*r.find("duration_dutch_roll_periods"), "duration_dutch_roll_periods",
@@ -163,9 +153,9 @@ std::vector<ManeuverSpec> parse_test_plan(const toml::array& plan, const std::st
       m.duration_dutch_roll_periods = *periods;
     }
     // With a record sized by the Dutch roll, duration_s is the shortest record (optional).
-    const auto duration =
-        periods ? r.optional_number("duration_s") : std::optional<double>(r.number("duration_s"));
-    m.duration_s = duration ? finite("duration_s", *duration) : m.start_s;
+    const auto duration = periods ? r.optional_finite_number("duration_s")
+                                  : std::optional<double>(r.finite_number("duration_s"));
+    m.duration_s = duration ? *duration : m.start_s;
     if (duration && !(m.duration_s > m.start_s)) {
       r.fail(*r.find("duration_s"), "duration_s", "must be greater than start_s");
     }

@@ -3,6 +3,9 @@
 #include <fmt/format.h>
 
 #include <algorithm>
+#include <cmath>
+
+#include "fqcheck/io/atomic_file.hpp"
 
 namespace fqcheck::io::reading {
 
@@ -38,40 +41,93 @@ SourceLocation location_of(const toml::node& n, const std::string& file, std::st
                         static_cast<long>(src.begin.column), std::move(key)};
 }
 
-std::string element_path(std::string_view array_key, const toml::table& element,
-                         std::size_t index, std::string_view key_field) {
-  const auto* id = element.get_as<std::string>(key_field);
-  if (id == nullptr || id->get().empty()) return fmt::format("{}[{}]", array_key, index);
-  const std::string& s = id->get();
-  const bool bare = std::all_of(s.begin(), s.end(), [](char c) {
-    return (c >= 'A' && c <= 'Z') || (c >= 'a' && c <= 'z') || (c >= '0' && c <= '9') ||
-           c == '_' || c == '-';
+SourceLocation location_of_key(const toml::key& k, const toml::node& value, const std::string& file,
+                               std::string key) {
+  const auto& ks = k.source();
+  if (ks.begin.line == 0) return location_of(value, file, std::move(key));
+  return SourceLocation{file, static_cast<long>(ks.begin.line), static_cast<long>(ks.begin.column),
+                        std::move(key)};
+}
+
+namespace {
+bool is_bare_key(std::string_view s) {
+  return !s.empty() && std::all_of(s.begin(), s.end(), [](char c) {
+    return (c >= 'A' && c <= 'Z') || (c >= 'a' && c <= 'z') || (c >= '0' && c <= '9') || c == '_' ||
+           c == '-';
   });
-  if (bare) return fmt::format("{}.{}", array_key, s);
-  std::string quoted;
-  for (char c : s) {
-    if (c == '"' || c == '\\') quoted += '\\';
-    quoted += c;
+}
+}  // namespace
+
+std::string key_segment(std::string_view key) {
+  if (is_bare_key(key)) return std::string(key);
+  std::string quoted = "\"";
+  for (char c : key) {
+    const auto u = static_cast<unsigned char>(c);
+    if (c == '"' || c == '\\') {
+      quoted += '\\';
+      quoted += c;
+    } else if (u < 0x20 || u == 0x7F) {
+      quoted += fmt::format("\\u{:04X}", static_cast<unsigned>(u));
+    } else {
+      quoted += c;
+    }
   }
-  return fmt::format("{}.\"{}\"", array_key, quoted);
+  return quoted + "\"";
+}
+
+std::string element_path(std::string_view array_key, const toml::table& element, std::size_t index,
+                         std::string_view key_field) {
+  return element_path(array_key, element, index, key_field, nullptr);
+}
+
+std::string element_path(std::string_view array_key, const toml::table& element, std::size_t index,
+                         std::string_view key_field, bool (*usable_id)(std::string_view)) {
+  const auto* id = element.get_as<std::string>(key_field);
+  if (id == nullptr || id->get().empty() || (usable_id && !usable_id(id->get()))) {
+    return fmt::format("{}[{}]", array_key, index);
+  }
+  return fmt::format("{}.{}", array_key, key_segment(id->get()));
+}
+
+toml::table parse_document(std::string_view text, const std::string& source_name) {
+  try {
+    return toml::parse(text, source_name);
+  } catch (const toml::parse_error& e) {
+    const auto& b = e.source().begin;
+    throw InputError(
+        SourceLocation{source_name, static_cast<long>(b.line), static_cast<long>(b.column), ""},
+        fmt::format("TOML syntax error: {}", e.description()));
+  }
+}
+
+template <class Known>
+void TableReader::reject_unknown_keys(const Known& allowed) const {
+  for (const auto& [k, v] : table_) {
+    const std::string_view name = k.str();
+    if (std::find(allowed.begin(), allowed.end(), name) != allowed.end()) continue;
+    std::string known;
+    for (const auto& a : allowed) known += (known.empty() ? "" : ", ") + std::string(a);
+    // The key's own source region is the best position for an unknown key.
+    throw InputError(location_of_key(k, v, file_, key_path(key_segment(name))),
+                     fmt::format("unknown key '{}' (known keys: {})", printable(name), known));
+  }
 }
 
 TableReader::TableReader(const toml::table& table, std::string file, std::string path,
                          std::initializer_list<std::string_view> allowed)
     : table_(table), file_(std::move(file)), path_(std::move(path)) {
-  for (const auto& [k, v] : table_) {
-    const std::string_view name = k.str();
-    if (std::find(allowed.begin(), allowed.end(), name) == allowed.end()) {
-      std::string known;
-      for (auto a : allowed) known += (known.empty() ? "" : ", ") + std::string(a);
-      // The key's own source region is the best position for an unknown key.
-      const auto& ks = k.source();
-      SourceLocation where{file_, static_cast<long>(ks.begin.line),
-                           static_cast<long>(ks.begin.column), key_path(name)};
-      if (where.line == 0) where = location_of(v, file_, key_path(name));
-      throw InputError(where, fmt::format("unknown key '{}' (known keys: {})", name, known));
-    }
-  }
+  reject_unknown_keys(allowed);
+}
+
+TableReader::TableReader(const toml::table& table, std::string file, std::string path,
+                         const std::vector<std::string>& allowed)
+    : table_(table), file_(std::move(file)), path_(std::move(path)) {
+  reject_unknown_keys(allowed);
+}
+
+SourceLocation TableReader::location(std::string_view key) const {
+  const toml::node* n = key.empty() ? nullptr : find(key);
+  return location_of(n ? *n : static_cast<const toml::node&>(table_), file_, key_path(key));
 }
 
 std::string TableReader::key_path(std::string_view key) const {
@@ -116,6 +172,43 @@ double expect_number(const toml::node& n, const std::string& file, const std::st
   if (n.is_floating_point()) return n.as_floating_point()->get();
   throw InputError(location_of(n, file, key),
                    fmt::format("expected a number, got {}", node_type_name(n)));
+}
+
+double expect_finite_number(const toml::node& n, const std::string& file, const std::string& key) {
+  const double v = expect_number(n, file, key);
+  if (!std::isfinite(v)) {
+    throw InputError(location_of(n, file, key), fmt::format("expected a finite number, got {}", v));
+  }
+  return v;
+}
+
+std::string expect_string(const toml::node& n, const std::string& file, const std::string& key) {
+  if (!n.is_string()) {
+    throw InputError(location_of(n, file, key),
+                     fmt::format("expected a string, got {}", node_type_name(n)));
+  }
+  return std::string(n.as_string()->get());
+}
+
+const toml::array& expect_array(const toml::node& n, const std::string& file,
+                                const std::string& key) {
+  if (!n.is_array()) {
+    throw InputError(location_of(n, file, key),
+                     fmt::format("expected an array, got {}", node_type_name(n)));
+  }
+  return *n.as_array();
+}
+
+std::optional<double> TableReader::optional_finite_number(std::string_view key) const {
+  const auto* n = find(key);
+  if (!n) return std::nullopt;
+  return expect_finite_number(*n, file_, key_path(key));
+}
+
+double TableReader::finite_number(std::string_view key) const {
+  auto v = optional_finite_number(key);
+  if (!v) missing(key);
+  return *v;
 }
 
 std::optional<double> TableReader::optional_number(std::string_view key) const {

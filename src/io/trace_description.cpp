@@ -8,87 +8,46 @@
 #include <sstream>
 
 #include "fqcheck/core/units.hpp"
+#include "fqcheck/io/atomic_file.hpp"
+#include "fqcheck/io/internal/toml_reader.hpp"
 
 namespace fqcheck::io {
 namespace {
 
-SourceLocation at(const std::string& file, const toml::source_region& r, std::string key) {
-  return {file, static_cast<long>(r.begin.line), static_cast<long>(r.begin.column), std::move(key)};
+using reading::TableReader;
+
+SignConvention read_convention(const TableReader& r, std::string_view key, SignConvention dflt) {
+  const auto s = r.optional_string(key);
+  if (!s) return dflt;
+  if (*s == "thesis") return SignConvention::thesis;
+  if (*s == "standard") return SignConvention::standard;
+  r.fail(*r.find(key), key,
+         fmt::format("'{}' is not a sign convention (thesis or standard)", printable(*s)));
 }
 
-struct Ctx {
-  std::string file;
+// `unit` of a [time] or [channels.X] table: a known unit (core/units.hpp or a header token).
+std::optional<std::string> read_unit(const TableReader& r) {
+  const auto u = r.optional_string("unit");
+  if (!u) return std::nullopt;
+  auto n = normalise_header_unit(*u);
+  if (!n) r.fail(*r.find("unit"), "unit", fmt::format("unknown unit '{}'", printable(*u)));
+  return n;
+}
 
-  [[noreturn]] void fail(const toml::node& n, const std::string& key,
-                         const std::string& msg) const {
-    throw InputError(at(file, n.source(), key), msg);
-  }
+std::string non_empty_string(const TableReader& r, std::string_view key, std::string_view what) {
+  auto s = r.string(key);
+  if (s.empty()) r.fail(*r.find(key), key, fmt::format("must not be empty ({})", what));
+  return s;
+}
 
-  void only_keys(const toml::table& t, const std::string& prefix,
-                 std::initializer_list<std::string_view> allowed) const {
-    for (const auto& [k, v] : t) {
-      bool ok = false;
-      for (auto a : allowed) ok = ok || k.str() == a;
-      if (!ok) {
-        std::string list;
-        for (auto a : allowed) list += (list.empty() ? "" : ", ") + std::string(a);
-        fail(v, prefix + std::string(k.str()), fmt::format("unknown key (allowed: {})", list));
-      }
-    }
+bool iequals(std::string_view a, std::string_view b) {
+  if (a.size() != b.size()) return false;
+  for (std::size_t i = 0; i < a.size(); ++i) {
+    auto lower = [](char c) { return (c >= 'A' && c <= 'Z') ? char(c - 'A' + 'a') : c; };
+    if (lower(a[i]) != lower(b[i])) return false;
   }
-
-  std::optional<std::string> string(const toml::table& t, std::string_view key,
-                                    const std::string& prefix) const {
-    const auto* n = t.get(key);
-    if (!n) return std::nullopt;
-    if (!n->is_string()) fail(*n, prefix + std::string(key), "must be a string");
-    return n->value<std::string>();
-  }
-
-  std::optional<double> number(const toml::table& t, std::string_view key,
-                               const std::string& prefix) const {
-    const auto* n = t.get(key);
-    if (!n) return std::nullopt;
-    if (!n->is_number()) fail(*n, prefix + std::string(key), "must be a number");
-    const double v = *n->value<double>();
-    if (!std::isfinite(v)) fail(*n, prefix + std::string(key), "must be finite");
-    return v;
-  }
-
-  std::optional<bool> boolean(const toml::table& t, std::string_view key,
-                              const std::string& prefix) const {
-    const auto* n = t.get(key);
-    if (!n) return std::nullopt;
-    if (!n->is_boolean()) fail(*n, prefix + std::string(key), "must be true or false");
-    return n->value<bool>();
-  }
-
-  const toml::table* table(const toml::table& t, std::string_view key,
-                           const std::string& prefix) const {
-    const auto* n = t.get(key);
-    if (!n) return nullptr;
-    if (!n->is_table()) fail(*n, prefix + std::string(key), "must be a table");
-    return n->as_table();
-  }
-
-  SignConvention convention(const toml::table& t, std::string_view key, const std::string& prefix,
-                            SignConvention dflt) const {
-    auto s = string(t, key, prefix);
-    if (!s) return dflt;
-    if (*s == "thesis") return SignConvention::thesis;
-    if (*s == "standard") return SignConvention::standard;
-    fail(*t.get(key), prefix + std::string(key),
-         fmt::format("'{}' is not a sign convention (thesis or standard)", *s));
-  }
-
-  std::optional<std::string> unit(const toml::table& t, const std::string& prefix) const {
-    auto u = string(t, "unit", prefix);
-    if (!u) return std::nullopt;
-    auto n = normalise_header_unit(*u);
-    if (!n) fail(*t.get("unit"), prefix + "unit", fmt::format("unknown unit '{}'", *u));
-    return n;
-  }
-};
+  return true;
+}
 
 std::optional<std::string_view> canonical_unit_of(std::string_view channel) {
   for (const auto& [name, unit] : canonical_channel_units()) {
@@ -127,123 +86,141 @@ const std::vector<std::pair<std::string_view, std::string_view>>& canonical_chan
 }
 
 TraceDescription parse_trace_description(std::string_view toml_text, std::string source_name) {
-  Ctx ctx{source_name.empty() ? std::string("<description>") : source_name};
-  toml::table root;
-  try {
-    root = toml::parse(toml_text, ctx.file);
-  } catch (const toml::parse_error& e) {
-    throw InputError(at(ctx.file, e.source(), ""), std::string(e.description()));
-  }
+  const std::string file = source_name.empty() ? std::string("<description>") : source_name;
+  const toml::table root = reading::parse_document(toml_text, file);
   TraceDescription d;
-  d.source = ctx.file;
-  ctx.only_keys(
-      root, "",
-      {"file", "time", "conventions", "channels", "segments", "metadata", "keep_unmapped"});
-  if (auto f = ctx.string(root, "file", "")) d.data_file = std::filesystem::path(*f);
-  d.keep_unmapped = ctx.boolean(root, "keep_unmapped", "").value_or(false);
+  d.source = file;
+  const TableReader r(
+      root, file, "",
+      {"file", "keep_unmapped", "time", "csv", "conventions", "channels", "segments", "metadata"});
+  if (r.has("file")) d.data_file = std::filesystem::path(non_empty_string(r, "file", "a CSV path"));
+  d.keep_unmapped = r.boolean("keep_unmapped", false);
 
-  if (const auto* t = ctx.table(root, "time", "")) {
-    ctx.only_keys(*t, "time.", {"column", "unit", "scale"});
-    d.time.where = at(ctx.file, t->source(), "time");
-    if (auto c = ctx.string(*t, "column", "time.")) d.time.column = *c;
-    if (d.time.column.empty()) ctx.fail(*t->get("column"), "time.column", "must not be empty");
-    d.time.unit = ctx.unit(*t, "time.");
+  if (const auto* t = r.optional_subtable("time")) {
+    const TableReader tr(*t, file, "time", {"column", "unit", "scale", "format"});
+    d.time.where = tr.location();
+    if (tr.has("column")) d.time.column = non_empty_string(tr, "column", "the CSV time column");
+    d.time.unit = read_unit(tr);
     if (d.time.unit && lookup_unit(*d.time.unit)->dimension != Dimension::time) {
-      ctx.fail(*t->get("unit"), "time.unit", fmt::format("'{}' is not a time unit", *d.time.unit));
+      tr.fail(*tr.find("unit"), "unit", fmt::format("'{}' is not a time unit", *d.time.unit));
     }
-    d.time.scale = ctx.number(*t, "scale", "time.").value_or(1.0);
-    if (!(d.time.scale > 0.0)) ctx.fail(*t->get("scale"), "time.scale", "must be > 0");
+    d.time.scale = tr.optional_finite_number("scale").value_or(1.0);
+    if (!(d.time.scale > 0.0)) tr.fail(*tr.find("scale"), "scale", "must be > 0");
+    if (const auto f = tr.optional_string("format")) {
+      const auto format = parse_csv_time_format(*f);
+      if (!format) {
+        tr.fail(
+            *tr.find("format"), "format",
+            fmt::format("unknown time format '{}' (auto, number, irig, iso8601)", printable(*f)));
+      }
+      d.time.format = *format;
+    }
+    if (d.time.format == CsvTimeFormat::irig || d.time.format == CsvTimeFormat::iso8601) {
+      for (const std::string_view key : {"unit", "scale"}) {
+        if (tr.has(key)) {
+          tr.fail(*tr.find(key), key,
+                  fmt::format("applies to numbers only: time.format = \"{}\" reads time stamps",
+                              csv_time_format_name(d.time.format)));
+        }
+      }
+    }
   } else {
-    d.time.where = {ctx.file, 0, 0, "time"};
+    d.time.where = {file, 0, 0, "time"};
   }
 
-  if (const auto* t = ctx.table(root, "conventions", "")) {
-    ctx.only_keys(*t, "conventions.", {"aileron", "rudder"});
-    d.aileron_convention = ctx.convention(*t, "aileron", "conventions.", SignConvention::thesis);
-    d.rudder_convention = ctx.convention(*t, "rudder", "conventions.", SignConvention::thesis);
+  if (const auto* t = r.optional_subtable("csv")) {
+    const TableReader cr(*t, file, "csv", {"decimal"});
+    if (const auto dec = cr.optional_string("decimal")) {
+      if (*dec != "." && *dec != ",") {
+        cr.fail(*cr.find("decimal"), "decimal",
+                fmt::format("'{}' is not a decimal separator (\".\" or \",\")", printable(*dec)));
+      }
+      d.decimal_separator = dec->front();
+    }
   }
 
-  if (const auto* t = ctx.table(root, "channels", "")) {
+  if (const auto* t = r.optional_subtable("conventions")) {
+    const TableReader cr(*t, file, "conventions", {"aileron", "rudder"});
+    d.aileron_convention = read_convention(cr, "aileron", SignConvention::thesis);
+    d.rudder_convention = read_convention(cr, "rudder", SignConvention::thesis);
+  }
+
+  if (const auto* t = r.optional_subtable("channels")) {
+    std::vector<std::string> names;
+    for (const auto& [name, unit] : canonical_channel_units()) names.emplace_back(name);
+    const TableReader channels(*t, file, "channels", names);  // unknown channels refused
     for (const auto& [k, v] : *t) {
       const std::string name(k.str());
-      const std::string prefix = "channels." + name + ".";
-      const auto canon = canonical_unit_of(name);
-      if (!canon) {
-        ctx.fail(v, "channels." + name,
-                 fmt::format("unknown channel (canonical channels: {})", canonical_list()));
-      }
-      if (!v.is_table()) ctx.fail(v, "channels." + name, "must be a table");
-      const auto& c = *v.as_table();
-      ctx.only_keys(c, prefix,
-                    {"column", "unit", "scale", "offset", "sign", "convention", "optional"});
+      const std::string path = channels.key_path(name);
+      const auto canon = *canonical_unit_of(name);
+      const TableReader c(reading::expect_table(v, file, path), file, path,
+                          {"column", "unit", "scale", "offset", "sign", "convention", "optional"});
       ChannelMapping m;
       m.channel = name;
-      m.where = at(ctx.file, c.source(), "channels." + name);
-      auto col = ctx.string(c, "column", prefix);
-      if (!col || col->empty()) ctx.fail(v, prefix + "column", "required (the CSV column name)");
-      m.column = *col;
-      m.unit = ctx.unit(c, prefix);
+      m.where = c.location();
+      m.column = non_empty_string(c, "column", "the CSV column name");
+      m.unit = read_unit(c);
       if (m.unit) {
         const auto dim = lookup_unit(*m.unit)->dimension;
-        const auto want = lookup_unit(*canon)->dimension;
+        const auto want = lookup_unit(canon)->dimension;
         if (dim != want) {
-          ctx.fail(*c.get("unit"), prefix + "unit",
-                   fmt::format("'{}' is a {} unit; {} needs {} ({})", *m.unit, dimension_name(dim),
-                               name, dimension_name(want), *canon));
+          c.fail(*c.find("unit"), "unit",
+                 fmt::format("'{}' is a {} unit; {} needs {} ({})", *m.unit, dimension_name(dim),
+                             name, dimension_name(want), canon));
         }
       }
-      m.scale = ctx.number(c, "scale", prefix).value_or(1.0);
-      if (m.scale == 0.0) ctx.fail(*c.get("scale"), prefix + "scale", "must not be zero");
-      m.offset = ctx.number(c, "offset", prefix).value_or(0.0);
-      if (auto s = ctx.number(c, "sign", prefix)) {
-        if (*s != 1.0 && *s != -1.0) ctx.fail(*c.get("sign"), prefix + "sign", "must be 1 or -1");
-        m.sign = static_cast<int>(*s);
+      m.scale = c.optional_finite_number("scale").value_or(1.0);
+      if (m.scale == 0.0) c.fail(*c.find("scale"), "scale", "must not be zero");
+      m.offset = c.optional_finite_number("offset").value_or(0.0);
+      if (const auto sign = c.optional_finite_number("sign")) {
+        if (*sign != 1.0 && *sign != -1.0) c.fail(*c.find("sign"), "sign", "must be 1 or -1");
+        m.sign = static_cast<int>(*sign);
       }
-      if (c.get("convention")) {
+      if (c.has("convention")) {
         if (!is_control(name)) {
-          ctx.fail(*c.get("convention"), prefix + "convention",
-                   "only control channels (delta_*) have a sign convention");
+          c.fail(*c.find("convention"), "convention",
+                 "only control channels (delta_*) have a sign convention");
         }
-        m.convention = ctx.convention(c, "convention", prefix, SignConvention::thesis);
+        m.convention = read_convention(c, "convention", SignConvention::thesis);
       }
-      m.optional = ctx.boolean(c, "optional", prefix).value_or(false);
+      m.optional = c.boolean("optional", false);
       d.channels.push_back(std::move(m));
     }
   }
 
-  if (const auto* n = root.get("segments")) {
-    if (!n->is_array_of_tables())
-      ctx.fail(*n, "segments", "must be an array of tables [[segments]]");
+  if (const auto* a = r.optional_array("segments")) {
     std::size_t i = 0;
-    for (const auto& e : *n->as_array()) {
-      ++i;
-      const auto& s = *e.as_table();
-      const std::string prefix = fmt::format("segments[{}].", i);
-      ctx.only_keys(s, prefix, {"id", "kind", "start_s", "end_s", "magnitude_deg"});
+    for (const auto& e : *a) {
+      const std::string path = e.is_table() ? reading::element_path("segments", *e.as_table(), i)
+                                            : fmt::format("segments[{}]", i);
+      const TableReader s(reading::expect_table(e, file, path), file, path,
+                          {"id", "kind", "start_s", "end_s", "magnitude_deg"});
       DescribedSegment seg;
-      seg.where = at(ctx.file, s.source(), fmt::format("segments[{}]", i));
-      seg.id = ctx.string(s, "id", prefix).value_or(fmt::format("segment {}", i));
-      auto kind = ctx.string(s, "kind", prefix);
-      if (!kind) ctx.fail(e, prefix + "kind", "required (e.g. \"rudder-doublet\")");
-      if (!parse_maneuver_kind(*kind, seg.kind)) {
-        ctx.fail(*s.get("kind"), prefix + "kind", fmt::format("unknown maneuver kind '{}'", *kind));
+      seg.where = s.location();
+      seg.id = s.optional_string("id").value_or(fmt::format("segment {}", i + 1));
+      const auto kind = s.string("kind");
+      if (!parse_maneuver_kind(kind, seg.kind)) {
+        s.fail(*s.find("kind"), "kind",
+               fmt::format("unknown maneuver kind '{}' (rudder-step, rudder-pulse, "
+                           "rudder-doublet, aileron-step, aileron-pulse, aileron-doublet, "
+                           "bank-release)",
+                           printable(kind)));
       }
-      auto start = ctx.number(s, "start_s", prefix);
-      if (!start) ctx.fail(e, prefix + "start_s", "required");
-      seg.start_s = *start;
-      if (auto end = ctx.number(s, "end_s", prefix)) {
-        if (!(*end > seg.start_s)) ctx.fail(*s.get("end_s"), prefix + "end_s", "must be > start_s");
+      seg.start_s = s.finite_number("start_s");
+      if (const auto end = s.optional_finite_number("end_s")) {
+        if (!(*end > seg.start_s)) s.fail(*s.find("end_s"), "end_s", "must be > start_s");
         seg.end_s = *end;
       }
-      if (auto m = ctx.number(s, "magnitude_deg", prefix)) seg.magnitude_deg = *m;
+      if (const auto m = s.optional_finite_number("magnitude_deg")) seg.magnitude_deg = *m;
       d.segments.push_back(std::move(seg));
+      ++i;
     }
   }
 
-  if (const auto* t = ctx.table(root, "metadata", "")) {
+  if (const auto* t = r.optional_subtable("metadata")) {
     for (const auto& [k, v] : *t) {
-      if (!v.is_string()) ctx.fail(v, "metadata." + std::string(k.str()), "must be a string");
-      d.metadata[std::string(k.str())] = *v.value<std::string>();
+      d.metadata[std::string(k.str())] =
+          reading::expect_string(v, file, "metadata." + reading::key_segment(k.str()));
     }
   }
   // Each canonical channel once (TOML already rejects duplicate keys).
@@ -366,9 +343,24 @@ Trace apply_trace_description(CsvTable table, const TraceDescription& d) {
   auto place = [&](const SourceLocation& where) {
     return where.line > 0 ? where : SourceLocation{table.source, table.header_line, 1, where.key};
   };
-  // Time.
-  std::optional<std::size_t> tk = find_index(d.time.column);
-  if (!tk && d.time.column == "time") tk = find_index("t");
+  // Time: the reader's time column when it is the one named (in any case), else by name or
+  // header text, exactly, then in any case.
+  std::vector<std::string_view> time_names{d.time.column};
+  if (d.time.column == "time") time_names.emplace_back("t");
+  auto is_time_name = [&](const CsvColumn& c) {
+    for (const auto n : time_names) {
+      if (iequals(c.name, n) || iequals(c.header, n)) return true;
+    }
+    return false;
+  };
+  std::optional<std::size_t> tk;
+  if (table.time_column && is_time_name(table.columns[*table.time_column])) tk = table.time_column;
+  for (const auto n : time_names) {
+    if (!tk) tk = find_index(n);
+  }
+  for (std::size_t k = 0; !tk && k < table.columns.size(); ++k) {
+    if (is_time_name(table.columns[k])) tk = k;
+  }
   if (!tk) {
     auto where = d.time.where;
     if (where.line == 0) where = {table.source, table.header_line, 1, where.key};
@@ -376,13 +368,29 @@ Trace apply_trace_description(CsvTable table, const TraceDescription& d) {
                                         d.time.column, table.source, columns_list()));
   }
   auto& tcol = table.columns[*tk];
-  const auto tunit = resolve_unit(tcol, d.time.unit, place(d.time.where)).value_or("s");
-  const auto tinfo = lookup_unit(tunit);
-  if (!tinfo || tinfo->dimension != Dimension::time) {
-    throw InputError({table.source, table.header_line, tcol.header_column, tcol.header},
-                     fmt::format("time column unit '{}' is not a time unit", tunit));
+  const bool stamps = tk == table.time_column && table.time_format != CsvTimeFormat::number;
+  if (!stamps && tcol.holds_text()) throw text_field_error(table, tcol, "time needs numbers");
+  double to_s = 1.0;
+  if (stamps) {
+    // Seconds from the first sample already: a unit or scale would be a contradiction.
+    if (d.time.unit || d.time.scale != 1.0) {
+      throw InputError(place(d.time.where),
+                       fmt::format("time {} does not apply: column '{}' of {} holds {} time "
+                                   "stamps (read as seconds from the first sample)",
+                                   d.time.unit ? "unit '" + *d.time.unit + "'"
+                                               : fmt::format("scale {}", d.time.scale),
+                                   tcol.header, table.source,
+                                   table.time_format == CsvTimeFormat::irig ? "IRIG" : "ISO 8601"));
+    }
+  } else {
+    const auto tunit = resolve_unit(tcol, d.time.unit, place(d.time.where)).value_or("s");
+    const auto tinfo = lookup_unit(tunit);
+    if (!tinfo || tinfo->dimension != Dimension::time) {
+      throw InputError({table.source, table.header_line, tcol.header_column, tcol.header},
+                       fmt::format("time column unit '{}' is not a time unit", tunit));
+    }
+    to_s = tinfo->to_canonical * d.time.scale;
   }
-  const double to_s = tinfo->to_canonical * d.time.scale;
   std::vector<double> time = std::move(tcol.values);
   // Normally checked while streaming (read_described_trace); re-checked after conversion
   // (an overflow or underflow of the unit factor can break it).
@@ -420,6 +428,9 @@ Trace apply_trace_description(CsvTable table, const TraceDescription& d) {
     }
     used[*k] = true;
     auto& col = table.columns[*k];
+    if (col.holds_text()) {
+      throw text_field_error(table, col, fmt::format("channel {} needs numbers", m.channel));
+    }
     const auto canon = std::string(*canonical_unit_of(m.channel));
     const auto unit = resolve_unit(col, m.unit, place(m.where));
     if (!unit) {
@@ -460,20 +471,46 @@ Trace apply_trace_description(CsvTable table, const TraceDescription& d) {
     }
     out.push_back({m.channel, canon, std::move(v)});
   }
-  if (d.keep_unmapped) {
-    for (std::size_t k = 0; k < table.columns.size(); ++k) {
-      if (used[k]) continue;
-      auto& col = table.columns[k];
-      for (const auto& c : out) {
-        if (c.name == col.name) {
-          throw InputError(
-              {table.source, table.header_line, col.header_column, col.header},
-              fmt::format("unmapped column '{}' clashes with channel {}", col.header, c.name));
-        }
-      }
-      out.push_back({col.name, col.unit, std::move(col.values)});
-    }
+  if (out.empty()) {
+    // Nothing of the file could be measured: an input error, not an empty analysis.
+    std::string mapped;
+    for (const auto& m : d.channels) mapped += (mapped.empty() ? "" : ", ") + m.column;
+    throw InputError(
+        {table.source, table.header_line, 1, ""},
+        fmt::format(
+            "no column maps to a known channel ({}); the columns are {}{}: name them as "
+            "fqcheck does (beta_deg, p_deg_s, r_deg_s, phi_deg, ay_ft_s2, delta_a_deg, "
+            "delta_r_deg, ...) or map them with a trace description (--describe, "
+            "[channels.NAME] column = ...) or --map NAME=COLUMN[:UNIT]",
+            canonical_list(), columns_list(),
+            d.source == "<default description>" || mapped.empty()
+                ? std::string()
+                : fmt::format(" (the description maps {}, all optional and absent)", mapped)));
   }
+  // Unmapped columns: kept (keep_unmapped) or dropped; text ones are never channels, and are
+  // named in a note either way.
+  std::vector<std::size_t> skipped_text;
+  for (std::size_t k = 0; k < table.columns.size(); ++k) {
+    if (used[k]) continue;
+    auto& col = table.columns[k];
+    if (col.holds_text()) {
+      if (text_is_decimal_comma(table, col)) throw text_field_error(table, col, "");
+      skipped_text.push_back(k);
+      continue;
+    }
+    if (!d.keep_unmapped) continue;
+    for (const auto& c : out) {
+      if (c.name == col.name) {
+        throw InputError(
+            {table.source, table.header_line, col.header_column, col.header},
+            fmt::format("unmapped column '{}' clashes with channel {}", col.header, c.name));
+      }
+    }
+    out.push_back({col.name, col.unit, std::move(col.values)});
+  }
+  table.time_column = tk;  // the column used, for the time-base note
+  if (!stamps) table.time_format = CsvTimeFormat::number;
+  for (auto& [key, note] : csv_reading_notes(table, skipped_text)) metadata["note." + key] = note;
   return Trace(std::move(time), std::move(out), std::move(metadata));
 }
 
@@ -486,6 +523,8 @@ Trace read_described_trace(const TraceDescription& d,
   CsvReadOptions options;
   options.time_column_names = {d.time.column};
   if (d.time.column == "time") options.time_column_names.push_back("t");
+  options.time_format = d.time.format;
+  options.decimal_separator = d.decimal_separator;
   return apply_trace_description(read_csv_file(*path, options), d);
 }
 

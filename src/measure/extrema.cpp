@@ -1,5 +1,6 @@
 #include "fqcheck/measure/extrema.hpp"
 
+#include <Eigen/Dense>
 #include <algorithm>
 #include <array>
 #include <cmath>
@@ -88,6 +89,54 @@ double noise_level(const Signal& s, double from_s, double to_s) {
   auto mid = d3.begin() + static_cast<std::ptrdiff_t>(d3.size() / 2);
   std::nth_element(d3.begin(), mid, d3.end());
   return *mid / (0.6745 * std::sqrt(20.0));
+}
+
+LocalExtremumFit fit_extremum_locally(const Signal& s, double guess, double hw, ExtremumKind kind,
+                                      double min_time_s, double max_time_s) {
+  LocalExtremumFit out;
+  if (s.size() < 5 || !std::isfinite(guess) || !(hw > 0.0) || !std::isfinite(hw)) return out;
+  const double dt_typical = (s.end_s() - s.start_s()) / static_cast<double>(s.size() - 1);
+  double tc = guess;
+  for (int iteration = 0; iteration < 6; ++iteration) {
+    const double lo_t = std::max(tc - hw, min_time_s), hi_t = std::min(tc + hw, max_time_s);
+    const auto range = samples_in(s, lo_t, hi_t);
+    if (!range || range->count() < 5) return out;
+    // normal equations in x / hw (conditioning)
+    Eigen::Matrix3d m = Eigen::Matrix3d::Zero();
+    Eigen::Vector3d r = Eigen::Vector3d::Zero();
+    for (std::size_t i = range->first; i <= range->last; ++i) {
+      const double x = (s.time_s[i] - tc) / hw;
+      const Eigen::Vector3d row(1.0, x, x * x);
+      m += row * row.transpose();
+      r += row * s.values[i];
+    }
+    Eigen::FullPivLU<Eigen::Matrix3d> lu(m);
+    if (!lu.isInvertible()) return out;
+    const Eigen::Matrix3d inv = lu.inverse();
+    const Eigen::Vector3d coef = inv * r;
+    const double a = coef[0], b = coef[1] / hw, c = coef[2] / (hw * hw);
+    const bool right_curvature = kind == ExtremumKind::peak ? c < 0.0 : c > 0.0;
+    if (!right_curvature || !std::isfinite(a) || !std::isfinite(b)) return out;
+    const double shift = -b / (2.0 * c);
+    out.samples = range->count();
+    out.fits = iteration + 1;
+    out.curvature = 2.0 * c;
+    if (std::abs(shift) < 0.5 * dt_typical || iteration == 5) {
+      if (!(std::abs(shift) <= hw) || tc + shift < s.time_s[range->first] ||
+          tc + shift > s.time_s[range->last]) {
+        return out;
+      }
+      out.ok = true;
+      out.time_s = tc + shift;
+      out.value = a + b * shift + c * shift * shift;
+      out.value_variance_factor = inv(0, 0);
+      out.time_variance_factor = inv(1, 1) / (hw * hw) / (4.0 * c * c);
+      return out;
+    }
+    if (!(std::abs(shift) <= hw)) return out;  // the vertex left the window
+    tc += shift;
+  }
+  return out;
 }
 
 const char* extremum_kind_name(ExtremumKind k) {

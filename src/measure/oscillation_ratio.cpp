@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdlib>
 #include <optional>
 #include <vector>
 
@@ -31,6 +32,81 @@ std::size_t remove_single_sample_glitches(Signal& u, double threshold) {
   return count;
 }
 
+// The cut-off (Hz) the trace's metadata gives for `channel` (flighttest::condition_trace
+// writes "lowpass_cutoff_hz" and the comma-separated "lowpass_channels"); NaN when the
+// channel was not low-passed.
+double lowpass_cutoff_of(const Trace& trace, const std::string& channel) {
+  const auto& meta = trace.metadata();
+  const auto fc = meta.find("lowpass_cutoff_hz");
+  const auto chans = meta.find("lowpass_channels");
+  if (fc == meta.end() || chans == meta.end()) return NAN;
+  bool listed = false;
+  std::size_t from = 0;
+  const std::string& list = chans->second;
+  while (from <= list.size()) {
+    const std::size_t comma = std::min(list.find(',', from), list.size());
+    if (list.compare(from, comma - from, channel) == 0 && comma - from == channel.size()) {
+      listed = true;
+    }
+    from = comma + 1;
+  }
+  if (!listed) return NAN;
+  char* end = nullptr;
+  const double v = std::strtod(fc->second.c_str(), &end);
+  return end != fc->second.c_str() && v > 0.0 && std::isfinite(v) ? v : NAN;
+}
+
+struct PreInputValue {
+  std::optional<double> value;
+  std::string note;
+  double window_start_s = NAN, window_end_s = NAN;
+};
+
+// See oscillation_ratio.hpp: the mean over the data before the input, ending a guard before
+// it (1 / fc when the channel was low-passed), else the value at the input start.
+PreInputValue pre_input_value(const Trace& trace, const Signal& s,
+                              const OscillationRatioOptions& o) {
+  PreInputValue out;
+  const double fc = lowpass_cutoff_of(trace, s.channel);
+  const double guard =
+      std::isfinite(fc) ? std::max(o.pre_input_guard_s, 1.0 / fc) : o.pre_input_guard_s;
+  const double t1 = o.input_start_s - guard;
+  const double t0 = t1 - o.pre_input_window_s;
+  double sum = 0.0, first = NAN, last = NAN;
+  std::size_t n = 0;
+  for (std::size_t i = 0; i < s.size(); ++i) {
+    const double t = s.time_s[i];
+    if (t < t0 || t > t1 || !std::isfinite(s.values[i])) continue;
+    sum += s.values[i];
+    ++n;
+    if (std::isnan(first)) first = t;
+    last = t;
+  }
+  if (n >= 3 && last - first >= o.min_pre_input_window_s) {
+    out.value = sum / static_cast<double>(n);
+    out.window_start_s = first;
+    out.window_end_s = last;
+    out.note = fmt::format(
+        "pre-input value = mean of {} samples over [{:.4g}, {:.4g}] s, ending {:.3g} s before "
+        "the input{}",
+        n, first, last, guard,
+        std::isfinite(fc) ? fmt::format(" (1 / fc of the {:.4g}-Hz zero-phase low-pass that "
+                                        "lifts the trace before the input)",
+                                        fc)
+                          : std::string());
+    return out;
+  }
+  out.value = value_at(s, o.input_start_s);
+  out.note = std::isfinite(fc)
+                 ? fmt::format(
+                       "pre-input value = the low-passed trace at the input start: too "
+                       "little data before the input (needs {:.3g} s ending {:.3g} s "
+                       "before it); the zero-phase {:.4g}-Hz filter lifts it",
+                       o.min_pre_input_window_s, guard, fc)
+                 : std::string();  // the trace at the input start, as for a simulated trace
+  return out;
+}
+
 Measurement ratio_impl(const Trace& trace, const OscillationRatioOptions& o, bool bank) {
   const std::string_view id =
       bank ? metric::bank_oscillation_ratio : metric::roll_rate_oscillation_ratio;
@@ -56,8 +132,23 @@ Measurement ratio_impl(const Trace& trace, const OscillationRatioOptions& o, boo
   if (o.damping_ratio && !std::isfinite(*o.damping_ratio)) {
     return fail(reason::invalid_option, "damping_ratio must be finite");
   }
-  auto x0 = o.pre_input_value_canonical_unit ? o.pre_input_value_canonical_unit
-                                             : value_at(s, o.input_start_s);
+  if (!(o.pre_input_guard_s >= 0.0) || !(o.pre_input_window_s > 0.0) ||
+      !(o.min_pre_input_window_s >= 0.0) || !std::isfinite(o.pre_input_guard_s) ||
+      !std::isfinite(o.pre_input_window_s)) {
+    return fail(reason::invalid_option,
+                "pre_input_guard_s >= 0, pre_input_window_s > 0 and min_pre_input_window_s >= 0 "
+                "needed");
+  }
+  std::optional<double> x0 = o.pre_input_value_canonical_unit;
+  if (!x0) {
+    const PreInputValue pre = pre_input_value(trace, s, o);
+    x0 = pre.value;
+    if (!pre.note.empty()) prov.notes.push_back(pre.note);
+    if (std::isfinite(pre.window_start_s)) {
+      detail::param(prov, "pre_input_window_start_s", pre.window_start_s);
+      detail::param(prov, "pre_input_window_end_s", pre.window_end_s);
+    }
+  }
   if (!x0 || !std::isfinite(*x0)) {
     return fail(reason::window_outside_record, "input start outside the record");
   }

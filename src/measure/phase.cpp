@@ -2,6 +2,7 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <array>
 #include <cmath>
 
@@ -160,19 +161,19 @@ struct Component {
   std::size_t extrema_count = 0;
 };
 
-// Dutch-roll component of s over [from, end] and its first extremum of `kind`.
-Component component_peak(const Signal& s, double from, double omega, double sigma,
+// Dutch-roll component of s over [from, to] and its first extremum of `kind`.
+Component component_peak(const Signal& s, double from, double to, double omega, double sigma,
                          ExtremumKind kind, const ExtremumOptions& eo, double observability_ratio,
                          double roll_decay_per_s = 0.0) {
   Component c;
-  auto line = ramp_line(s, from, s.end_s(), omega, sigma, roll_decay_per_s);
+  auto line = ramp_line(s, from, to, omega, sigma, roll_decay_per_s);
   if (!line) {
     c.reason = make_reason(reason::too_few_samples, "fewer than 6 samples in the search window");
     return c;
   }
   c.line = *line;
   const Signal r = minus_line(s, *line);
-  auto ex = find_extrema(r, 0.0, from, s.end_s(), eo);
+  auto ex = find_extrema(r, 0.0, from, to, eo);
   // Observability (the thesis's '#'): the Dutch-roll component must show at least a peak and
   // a valley (half a cycle) and the damped sinusoid at the Dutch-roll frequency must stand
   // out of what the fit leaves (amplitude >= observability_ratio x residual RMS). A smooth
@@ -222,7 +223,7 @@ struct Setup {
   std::string reason;  // empty when ok
   Provenance prov;
   std::optional<Signal> beta, p;
-  double t_search = NAN, period = NAN, omega = NAN, sigma = 0, tau = NAN;
+  double t_search = NAN, t_end = NAN, period = NAN, omega = NAN, sigma = 0, tau = NAN;
   ExtremumKind kind = ExtremumKind::peak;
 };
 
@@ -242,10 +243,23 @@ Setup setup(const Trace& trace, const PhaseOptions& o, bool need_p, const char* 
   detail::param(prov, "roll_mode_time_constants_to_skip", o.roll_mode_time_constants_to_skip);
   if (!std::isfinite(o.input_start_s) || !(o.roll_mode_time_constants_to_skip >= 0) ||
       (o.dutch_roll_period_s && !(*o.dutch_roll_period_s > 0)) ||
+      (o.window_end_s && !std::isfinite(*o.window_end_s)) ||
       (o.roll_mode_time_constant_s && !(*o.roll_mode_time_constant_s >= 0))) {
     return st.reason = make_reason(reason::invalid_option,
-                                   "input start finite, T_d > 0, tau_R >= 0 needed"),
+                                   "input start and window end finite, T_d > 0, tau_R >= 0 "
+                                   "needed"),
            st;
+  }
+  // The search window ends at the input removal when the step is taken off (window_end_s),
+  // else at the end of the record.
+  st.t_end = st.beta->end_s();
+  if (o.window_end_s && *o.window_end_s < st.t_end) {
+    st.t_end = *o.window_end_s;
+    detail::param(prov, "window_end_s", st.t_end);
+    prov.notes.push_back(fmt::format(
+        "search window ends at the input removal ({:.4g} s): the response after it belongs to "
+        "the removal, not to the step",
+        st.t_end));
   }
   double tau = NAN;
   if (o.roll_mode_time_constant_s) {
@@ -261,7 +275,7 @@ Setup setup(const Trace& trace, const PhaseOptions& o, bool need_p, const char* 
     std::optional<double> peak;
     if (p0) {
       auto ex = find_extrema(detail::transformed(*st.p, *p0, d), 0.0, o.input_start_s,
-                             st.p->end_s(), o.extrema);
+                             std::min(st.t_end, st.p->end_s()), o.extrema);
       for (const auto& e : ex.extrema)
         if (e.kind == ExtremumKind::peak && e.deviation > 0) {
           peak = *p0 + d * e.value;
@@ -290,22 +304,26 @@ Setup setup(const Trace& trace, const PhaseOptions& o, bool need_p, const char* 
   st.t_search = o.input_start_s + o.roll_mode_time_constants_to_skip * tau;
   detail::param(prov, "search_start_s", st.t_search);
   prov.window_start_s = st.t_search;
-  prov.window_end_s = st.beta->end_s();
-  if (!(st.t_search < st.beta->end_s())) {
-    return st.reason = make_reason(reason::window_outside_record,
-                                   "the search window starts after the record"),
+  prov.window_end_s = st.t_end;
+  if (!(st.t_search < st.t_end)) {
+    return st.reason = make_reason(
+               reason::window_outside_record,
+               st.t_end < st.beta->end_s()
+                   ? fmt::format("the search window starts ({:.4g} s) after the input removal "
+                                 "({:.4g} s)",
+                                 st.t_search, st.t_end)
+                   : std::string("the search window starts after the record")),
            st;
   }
   // first pass: plain line, extrema of the residual -> period (if needed) and decay
-  auto line0 = ramp_line(*st.beta, st.t_search, st.beta->end_s(), 0.0, 0.0);
+  auto line0 = ramp_line(*st.beta, st.t_search, st.t_end, 0.0, 0.0);
   if (!line0) {
     return st.reason = make_reason(reason::too_few_samples,
                                    "fewer than 6 samples after the "
                                    "search start"),
            st;
   }
-  auto ex0 =
-      find_extrema(minus_line(*st.beta, *line0), 0.0, st.t_search, st.beta->end_s(), o.extrema);
+  auto ex0 = find_extrema(minus_line(*st.beta, *line0), 0.0, st.t_search, st.t_end, o.extrema);
   const auto& x = ex0.extrema;
   if (o.dutch_roll_period_s) {
     st.period = *o.dutch_roll_period_s;
@@ -356,7 +374,7 @@ Measurement psi_impl(const Trace& trace, const PhaseOptions& o) {
                   "thesis Ch. III eq 3-5, Fig 20; MIL-F-8785C 6.2.6 (t_n beta, psi_beta)");
   if (!st.reason.empty())
     return Measurement::indeterminate(std::string(id), "deg", st.reason, st.prov);
-  auto c = component_peak(*st.beta, st.t_search, st.omega, st.sigma, st.kind, o.extrema,
+  auto c = component_peak(*st.beta, st.t_search, st.t_end, st.omega, st.sigma, st.kind, o.extrema,
                           o.observability_ratio);
   auto& prov = st.prov;
   detail::param(prov, fmt::format("dutch_roll_component_amplitude_{}", st.beta->unit),
@@ -375,7 +393,7 @@ Measurement psi_impl(const Trace& trace, const PhaseOptions& o) {
   prov.notes.push_back(
       fmt::format("ramp line fitted by least squares over [{:.4g}, {:.4g}] s "
                   "jointly with a damped sinusoid at 2 pi/T_d",
-                  st.t_search, st.beta->end_s()));
+                  st.t_search, st.t_end));
   return Measurement::measured(std::string(id), psi, "deg", prov);
 }
 
@@ -389,7 +407,7 @@ Measurement angle_impl(const Trace& trace, const PhaseOptions& o) {
   if (!st.reason.empty())
     return Measurement::indeterminate(std::string(id), "deg", st.reason, st.prov);
   auto& prov = st.prov;
-  auto cb = component_peak(*st.beta, st.t_search, st.omega, st.sigma, st.kind, o.extrema,
+  auto cb = component_peak(*st.beta, st.t_search, st.t_end, st.omega, st.sigma, st.kind, o.extrema,
                            o.observability_ratio);
   detail::param(prov, fmt::format("dutch_roll_component_amplitude_{}", st.beta->unit),
                 cb.oscillation_amplitude);
@@ -398,7 +416,7 @@ Measurement angle_impl(const Trace& trace, const PhaseOptions& o) {
   // Roll rate: its trend after a step still carries the roll subsidence; it is fitted with
   // the line (e^{-t/tau_R}), so that the Dutch-roll component's peak is not shifted by it.
   const bool subsidence = o.remove_roll_subsidence_from_p && st.tau > 0;
-  auto cp = component_peak(*st.p, st.t_search, st.omega, st.sigma, st.kind, o.extrema,
+  auto cp = component_peak(*st.p, st.t_search, st.t_end, st.omega, st.sigma, st.kind, o.extrema,
                            o.observability_ratio, subsidence ? 1.0 / st.tau : 0.0);
   if (subsidence) {
     prov.notes.push_back("roll-rate trend fitted as line + c e^{-t/tau_R} (roll subsidence)");

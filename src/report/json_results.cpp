@@ -95,6 +95,7 @@ json measurement_json(const mm::Measurement& m, const std::string& id) {
   put_number(j, "value", m.value);
   j["unit"] = m.unit;
   j["reason"] = m.reason;
+  if (m.has_uncertainty()) j["uncertainty"] = m.uncertainty;  // expanded, only when estimated
   j["provenance"] = provenance_json(m.provenance);
   return j;
 }
@@ -285,6 +286,11 @@ ConfigurationJson configuration_json(const ev::ConfigurationResult& cfg) {
       put_number(o, "model", c.model);
       put_number(o, "model_low", c.model_low);
       put_number(o, "model_high", c.model_high);
+      if (c.counterpart != "linear model") {  // recorded data: the fitted equivalent system
+        o["counterpart"] = c.counterpart;
+        o["counterpart_validity"] = c.counterpart_validity;
+        put_number(o, "counterpart_standard_error", c.counterpart_standard_error);
+      }
       xs.push_back(std::move(o));
     }
     mj["cross_checks"] = std::move(xs);
@@ -330,6 +336,8 @@ ConfigurationJson configuration_json(const ev::ConfigurationResult& cfg) {
     o["status"] = std::string(cr::verdict_status_name(v.status));
     o["basis"] = v.basis;
     o["model_disagreement"] = v.model_disagreement;
+    o["within_uncertainty"] = v.within_uncertainty;
+    if (std::isfinite(v.uncertainty)) o["uncertainty"] = v.uncertainty;
     o["metric"] = v.metric;
     put_number(o, "value", v.value);
     o["unit"] = v.unit;
@@ -349,6 +357,10 @@ ConfigurationJson configuration_json(const ev::ConfigurationResult& cfg) {
       put_number(k, "value", c.value);
       put_number(k, "limit", c.limit);
       put_number(k, "margin", c.margin);
+      if (std::isfinite(c.uncertainty)) {
+        k["uncertainty"] = c.uncertainty;
+        k["within_uncertainty"] = c.within_uncertainty;
+      }
       checks.push_back(std::move(k));
     }
     o["checks"] = std::move(checks);

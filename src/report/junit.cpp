@@ -196,6 +196,10 @@ std::string details(const cr::Verdict& v, const std::string& maneuver, const Pla
                      unit_suffix(c.unit), cr::comparator_symbol(c.comparator), num(c.limit),
                      num(c.margin), c.passed ? "passed" : "failed",
                      c.decides ? "" : " (information)");
+    if (std::isfinite(c.uncertainty)) {
+      s += fmt::format("  uncertainty +-{}{}\n", num(c.uncertainty),
+                       c.within_uncertainty ? ": within uncertainty of the limit" : "");
+    }
   }
   for (const auto& n : v.notes) s += "note: " + n + "\n";
   if (!v.reason.empty()) s += "reason: " + v.reason + "\n";

@@ -54,6 +54,7 @@ class Cells {
     if (!x) return "-";
     if (x->ok()) {
       if (std::isinf(x->value)) return x->value > 0 ? "inf" : "-inf";
+      if (x->has_uncertainty()) return num(x->value, digits) + " ± " + num(x->uncertainty, 2);
       return num(x->value, digits);
     }
     const std::string reason = table_cell_escape(x->reason);
@@ -237,7 +238,9 @@ std::string status_cell(const criteria::Verdict& v) {
   std::string s = status_word(v);
   if (v.waiver) s += " (waived)";
   if (v.basis == "modes") s += " (modes)";
+  if (v.basis == "equivalent_system") s += " (fitted modes)";
   if (v.model_disagreement) s += " (model disagrees)";
+  if (v.within_uncertainty) s += " (within uncertainty)";
   return s;
 }
 
@@ -251,7 +254,10 @@ std::string level_text(const criteria::Verdict& v) {
 }
 
 std::string value_text(const criteria::Verdict& v) {
-  return std::isnan(v.value) ? std::string("n/a") : num(v.value) + unit_suffix(v.unit);
+  if (std::isnan(v.value)) return "n/a";
+  // a reading with an uncertainty (recorded data) is shown as value +- U
+  const std::string pm = std::isfinite(v.uncertainty) ? " ± " + num(v.uncertainty, 2) : "";
+  return num(v.value) + pm + unit_suffix(v.unit);
 }
 
 std::string limit_text(const criteria::Verdict& v) {
@@ -651,6 +657,19 @@ std::string condition_page(const evaluation::CheckResult& r, const CaseResult& c
       "Each reading beside the same quantity from the linear model (modal components fitted to "
       "the response; evaluation/model_cross_check.hpp). \"modes seen\": the oscillatory modes "
       "the response contains (amplitude relative to the largest).\n\n";
+  {
+    bool fitted = false;
+    for (const auto& cfg : cond.configurations)
+      for (const auto& m : cfg.maneuvers)
+        for (const auto& x : m.cross_checks) fitted = fitted || x.counterpart != "linear model";
+    if (fitted) {
+      out +=
+          "Recorded data: the counterpart (column \"model\") is the equivalent system fitted to "
+          "the recorded maneuver (flighttest/equivalent_system.hpp; its validity and 1-sigma "
+          "Cramer-Rao bound in the note); a reading agrees within the tolerance or 2 sigma of "
+          "the fitted value, and a mode the fit does not support is not compared.\n\n";
+    }
+  }
   out +=
       "| configuration | maneuver | reading | value | model | tolerance | outcome | modes seen / "
       "note |\n";
@@ -668,6 +687,13 @@ std::string condition_page(const evaluation::CheckResult& r, const CaseResult& c
         }
         std::string note = x.modes_seen;
         if (!x.note.empty()) note += (note.empty() ? "" : "; ") + x.note;
+        if (x.counterpart != "linear model") {  // recorded data: the fitted system
+          note = fmt::format("vs {} ({}{}){}{}", x.counterpart, x.counterpart_validity,
+                             std::isfinite(x.counterpart_standard_error)
+                                 ? fmt::format("; 1 sigma {}", num(x.counterpart_standard_error, 2))
+                                 : std::string(),
+                             note.empty() ? "" : "; ", note);
+        }
         out += fmt::format(
             "| {} | {} | {} | {} | {} | {} | {} | {} |\n", markdown_escape(cfg.name), m.spec.id,
             table_cell_escape(x.metric),

@@ -212,7 +212,10 @@ TEST_CASE("fault injection: absurd command-line numbers - criteria values and re
        "--set"},
       {"check c.toml --level 9 --criteria '" + src + "/criteria/mil-f-8785c.toml' --quiet", 2,
        "--level"},
-      {"check c.toml --criteria inf.toml --quiet", 2, "inf\\.toml:[0-9]+:[0-9]+: .*finite"},
+      // Named by the requirement's id (quoted: it has dots), the limit row by its position.
+      {"check c.toml --criteria inf.toml --quiet", 2,
+       "inf\\.toml:239:[0-9]+: requirement\\.\"8785C-3\\.3\\.1\\.2\"\\.limits\\[[0-9]+\\]\\.value: "
+       "a limit must be a finite number"},
       {"analyze far.csv --map p=p_deg_s", 2, "far\\.csv.*samples"},
       {"analyze empty.csv", 2, "empty\\.csv"},
       {"analyze garbage.csv", 2, "garbage\\.csv"},

@@ -18,8 +18,9 @@ namespace {
 class FakeSource : public MetricSource {
  public:
   std::map<std::string, double> values;
-  std::map<std::string, std::string> missing;  // metric -> indeterminate reason
-  std::map<double, double> k_by_time_s;        // roll_performance_ratio by requirement time
+  std::map<std::string, std::string> missing;   // metric -> indeterminate reason
+  std::map<double, double> k_by_time_s;         // roll_performance_ratio by requirement time
+  std::map<std::string, double> uncertainties;  // metric -> expanded uncertainty
   std::vector<MetricQuery> queries;
 
   FakeSource& set(const std::string& m, double v) {
@@ -42,7 +43,10 @@ class FakeSource : public MetricSource {
       return Measurement::indeterminate(q.metric, unit, it->second);
     }
     if (auto it = values.find(q.metric); it != values.end()) {
-      return Measurement::measured(q.metric, it->second, unit, {});
+      auto m = Measurement::measured(q.metric, it->second, unit, {});
+      if (auto u = uncertainties.find(q.metric); u != uncertainties.end())
+        m.uncertainty = u->second;
+      return m;
     }
     return Measurement::indeterminate(q.metric, unit, "fake: not provided");
   }
@@ -991,4 +995,69 @@ TEST_CASE("engine: the whole 8785C file on the default plan", "[engine]") {
     aggregates += v.aggregate;
   }
   CHECK(aggregates == 9);
+}
+
+TEST_CASE("engine: a reading within its uncertainty of a limit is graded within uncertainty",
+          "[engine][uncertainty]") {
+  // 8785C Table VI, Category B, Class III, omega_nd = 2 rad/s: Level 1 governing zeta_d =
+  // max(0.08, 0.15 / 2) = 0.08; Level 2 max(0.02, 0.05 / 2) = 0.025; omega_nd >= 0.4.
+  auto c = only(crit_c(), {"8785C-3.3.1.1"});
+  for (auto& q : c.requirements) q.basis = GradingBasis::time_history;
+  struct Row {
+    double zeta, u_zeta;
+    VerdictStatus status;
+    bool within;
+    std::optional<int> level;
+  };
+  const Row rows[] = {
+      {0.085, 0.010, VerdictStatus::indeterminate, true, std::nullopt},  // margin .005 < .010
+      {0.075, 0.010, VerdictStatus::indeterminate, true, std::nullopt},  // misses by .005 < .010
+      {0.100, 0.010, VerdictStatus::pass, false, 1},                     // margin .02 > .01
+      {0.050, 0.010, VerdictStatus::fail, false, 2},                     // fails L1 by .03
+      {0.085, NAN, VerdictStatus::pass, false, 1},                       // no uncertainty
+      {0.021, 0.010, VerdictStatus::fail, false, std::nullopt},          // L1 fails, L2 within
+  };
+  for (const auto& r : rows) {
+    CAPTURE(r.zeta, r.u_zeta);
+    FakeSource src, cond;
+    src.set("dutch_roll_damping_ratio", r.zeta).set("dutch_roll_natural_frequency", 2.0);
+    if (std::isfinite(r.u_zeta)) {
+      src.uncertainties["dutch_roll_damping_ratio"] = r.u_zeta;
+      src.uncertainties["dutch_roll_natural_frequency"] = 0.01;
+    }
+    cond.set("dutch_roll_bank_sideslip_ratio", 1.0);  // omega^2 |phi/beta| = 4 < 20
+    const auto vs =
+        run(c, ctx_c(AircraftClass::III, Category::B), plan("rudder_doublet_5"), src, &cond);
+    const auto& v = find(vs, "8785C-3.3.1.1", "rudder_doublet_5");
+    CHECK(v.status == r.status);
+    CHECK(v.within_uncertainty == r.within);
+    CHECK(v.level_achieved == r.level);
+    REQUIRE_FALSE(v.checks.empty());
+    CHECK(v.checks[0].limit == Approx(0.08));
+    if (r.within) {
+      CHECK_THAT(v.reason, Catch::Contains("within uncertainty"));
+      CHECK(v.uncertainty == Approx(r.u_zeta).epsilon(0.01));
+      CHECK(has_note(v, "Level 2 is met, Level(s) 1 within uncertainty"));
+    }
+    if (r.zeta == 0.021) CHECK(has_note(v, "within uncertainty"));
+    const auto& agg = find(vs, "8785C-3.3.1.1", "");
+    CHECK(agg.within_uncertainty == r.within);
+  }
+}
+
+TEST_CASE("engine: threshold reading within uncertainty", "[engine][uncertainty]") {
+  // 8785A as applied: tau_R <= 1.4 s (Table III); 1.35 +- 0.1 straddles it, 1.2 +- 0.1 passes.
+  const auto c = only(crit_a(), {"8785A-3.3.1.2"});
+  for (const auto& [value, u, status] : std::vector<std::tuple<double, double, VerdictStatus>>{
+           {1.35, 0.1, VerdictStatus::indeterminate},
+           {1.2, 0.1, VerdictStatus::pass},
+           {1.6, 0.1, VerdictStatus::fail}}) {
+    FakeSource src;
+    src.set("roll_mode_time_constant", value);
+    src.uncertainties["roll_mode_time_constant"] = u;
+    const auto vs = run(c, ctx_c(AircraftClass::III, Category::B), plan("aileron_pulse_5"), src);
+    const auto& v = find(vs, "8785A-3.3.1.2", "aileron_pulse_5");
+    CHECK(v.status == status);
+    CHECK(v.within_uncertainty == (status == VerdictStatus::indeterminate));
+  }
 }

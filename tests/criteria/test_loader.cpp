@@ -1,10 +1,14 @@
 // Loading the shipped criteria files (values checked against criteria.md) and the failure
 // paths: each error names file:line:column and the key.
 #include <catch2/catch.hpp>
+#include <fstream>
+#include <sstream>
 #include <string>
 
 #include "fqcheck/core/error.hpp"
 #include "fqcheck/criteria/loader.hpp"
+#include "fqcheck/io/case_file.hpp"
+#include "support.hpp"
 
 using namespace fqcheck;
 using namespace fqcheck::criteria;
@@ -253,55 +257,66 @@ TEST_CASE("loader: failures name file:line:column and the key", "[loader]") {
   };
   const std::string no_limit = replace(kBase, "limit = 1.4\n", "");
   const Row rows[] = {
-      {"syntax error", replace(kBase, "limit = 1.4", "limit = 1.4.5"), 19, 0, "(TOML syntax)", ""},
+      {"syntax error", replace(kBase, "limit = 1.4", "limit = 1.4.5"), 19, 0, "",
+       "TOML syntax error: "},
       {"unknown metric", replace(kBase, "\"roll_mode_time_constant\"", "\"roll_time\""), 16, 10,
-       "requirement[0].metric", "unknown metric 'roll_time'"},
+       "requirement.r1.metric", "unknown metric 'roll_time'"},
       {"unknown purpose", replace(kBase, "[\"roll_mode\"]", "[\"roll\"]"), 15, 12,
-       "requirement[0].purposes", "unknown maneuver purpose 'roll'"},
-      {"missing limit", no_limit, 8, 0, "requirement[0].limits", "missing required key"},
+       "requirement.r1.purposes", "unknown maneuver purpose 'roll'"},
+      {"missing limit", no_limit, 8, 0, "requirement.r1.limits", "missing required key 'limits'"},
       {"wrong type", replace(kBase, "limit = 1.4", "limit = \"1.4\""), 19, 9,
-       "requirement[0].limit", "expected a number, got a string"},
-      {"unknown key", kBase + "limt = 2.0\n", 20, 1, "requirement[0].limt", "unknown key 'limt'"},
-      {"unknown top-level key", "color = 1\n" + kBase, 1, 1, "color", "unknown key"},
+       "requirement.r1.limit", "expected a number, got a string"},
+      {"unknown key", kBase + "limt = 2.0\n", 20, 1, "requirement.r1.limt",
+       "unknown key 'limt' (known keys: id, paragraph, title, "},
+      {"unknown top-level key", "color = 1\n" + kBase, 1, 1, "color",
+       "unknown key 'color' (known keys: schema, id, "},
+      {"id that needs quoting",
+       replace(kBase, "id = \"r1\"", "id = \"8785C-3.3.1.2\"") + "limt = 2\n", 20, 1,
+       "requirement.\"8785C-3.3.1.2\".limt", "unknown key 'limt'"},
+      {"requirement without an id", replace(kBase, "id = \"r1\"\n", ""), 8, 0, "requirement[0].id",
+       "missing required key 'id'"},
       {"unit differs from registry", replace(kBase, "unit = \"s\"", "unit = \"ms\""), 17, 8,
-       "requirement[0].unit", "registry unit 's'"},
-      {"bad comparator", replace(kBase, "\"<=\"", "\"=<\""), 18, 14, "requirement[0].comparator",
+       "requirement.r1.unit", "registry unit 's'"},
+      {"bad comparator", replace(kBase, "\"<=\"", "\"=<\""), 18, 14, "requirement.r1.comparator",
        "unknown comparator"},
       {"undeclared Level", replace(kBase, "limit = 1.4", "limits = [ { level = 3, value = 1.0 } ]"),
-       19, 22, "requirement[0].limits[0].level", "Level 3"},
+       19, 22, "requirement.r1.limits[0].level", "Level 3"},
       {"unknown Class",
        replace(kBase, "limit = 1.4", "limits = [ { class = \"V\", value = 1.0 } ]"), 19, 0,
-       "requirement[0].limits[0].class", "unknown aircraft Class 'V'"},
+       "requirement.r1.limits[0].class", "unknown aircraft Class 'V'"},
       {"infinite limit", replace(kBase, "limit = 1.4", "limit = inf"), 19, 0,
-       "requirement[0].limit", "finite number"},
+       "requirement.r1.limit", "finite number"},
       {"infinite limit row", replace(kBase, "limit = 1.4", "limits = [ { value = -inf } ]"), 19, 0,
-       "requirement[0].limits[0].value", "finite number"},
+       "requirement.r1.limits[0].value", "finite number"},
       {"unknown basis", replace(kBase, "limit = 1.4", "limit = 1.4\nbasis = \"vibes\""), 20, 0,
-       "requirement[0].basis", "unknown grading basis 'vibes'"},
-      {"unknown kind", replace(kBase, "\"threshold\"", "\"band\""), 14, 8, "requirement[0].kind",
+       "requirement.r1.basis", "unknown grading basis 'vibes'"},
+      {"unknown kind", replace(kBase, "\"threshold\"", "\"band\""), 14, 8, "requirement.r1.kind",
        "unknown requirement kind"},
-      {"missing kind", replace(kBase, "kind = \"threshold\"\n", ""), 8, 0, "requirement[0].kind",
-       "missing required key"},
+      {"missing kind", replace(kBase, "kind = \"threshold\"\n", ""), 8, 0, "requirement.r1.kind",
+       "missing required key 'kind'"},
       {"bad schema", replace(kBase, "fqcheck-criteria/1", "fqcheck-criteria/9"), 1, 10, "schema",
        "unsupported schema"},
       {"duplicate id", kBase + "\n" + kBase.substr(kBase.find("[[requirement]]")), 22, 6,
-       "requirement[1].id", "duplicate requirement id"},
+       "requirement.r1.id", "duplicate requirement id"},
       {"non-monotonic curve x",
        no_limit + "limit = 1.4\n" + replace(kCurveTail, "[-200.0, 0.6]", "[-100.0, 0.6]"), 24, 38,
        "curves.c.points[2]", "not strictly monotonic"},
+      {"NaN curve point",
+       no_limit + "limit = 1.4\n" + replace(kCurveTail, "[-200.0, 0.6]", "[-200.0, nan]"), 24, 47,
+       "curves.c.points[2][1]", "expected a finite number, got nan"},
       {"periodic curve not continuous",
        no_limit + "limit = 1.4\n" + replace(kCurveTail, "[-360.0, 0.1]", "[-360.0, 0.2]"), 24, 10,
        "curves.c.points", "continuous"},
       {"unknown curve",
        no_limit + "limit = 1.4\n" + replace(kCurveTail, "curve = \"c\"", "curve = \"d\""), 39, 0,
-       "requirement[1].limits[0].curve", "unknown curve 'd'"},
+       "requirement.r2.limits[0].curve", "unknown curve 'd'"},
       {"overlapping curve rows",
        no_limit + "limit = 1.4\n" +
            replace(kCurveTail, "{ level = 1, curve = \"c\" }",
                    "{ level = 1, curve = \"c\" }, { category = \"B\", curve = \"c\" }"),
-       39, 0, "requirement[1].limits[1]", "both apply"},
+       39, 0, "requirement.r2.limits[1]", "both apply"},
       {"k without roll performance", kBase + "divide_by = \"roll_performance_ratio\"\n", 20, 13,
-       "requirement[0].divide_by", "[[roll_performance]]"},
+       "requirement.r1.divide_by", "[[roll_performance]]"},
   };
   for (const auto& r : rows) {
     CAPTURE(r.what);
@@ -320,4 +335,88 @@ TEST_CASE("loader: failures name file:line:column and the key", "[loader]") {
 
 TEST_CASE("loader: a missing file is an InputError", "[loader]") {
   CHECK_THROWS_AS(load_criteria("/nonexistent/criteria.toml"), InputError);
+}
+
+TEST_CASE("case and criteria files word the same mistakes alike", "[loader][case]") {
+  // One reader for every file kind (io/internal/toml_reader.hpp): the same mistake in a case
+  // file and in a criteria file gets the same message, an id-style key path and the mistake's
+  // line:column.
+  std::ifstream in(fqcheck::testing::data_path("cases/example_dimensional.toml"));
+  std::stringstream ss;
+  ss << in.rdbuf();
+  const std::string case_text = ss.str();
+  REQUIRE_NOTHROW(parse_case(case_text, "c.toml"));
+  struct Site {
+    std::string text, key;
+    long line, column;  // column 0: a table's position, not checked
+  };
+  struct Row {
+    const char* mistake;
+    Site in_case, in_criteria;
+    std::string message;  // both messages start with it
+  };
+  const std::string no_limit = replace(kBase, "limit = 1.4\n", "");
+  const Row rows[] = {
+      {"unknown key",
+       {replace(case_text, "category = \"B\"", "category = \"B\"\ncolour = 1"),
+        "condition.cruise.colour", 10, 1},
+       {kBase + "colour = 1\n", "requirement.r1.colour", 20, 1},
+       "unknown key 'colour' (known keys: id, "},
+      {"missing key",
+       {replace(case_text, "unit = \"per_rad\"\n", ""), "condition.cruise.derivatives.unit", 13, 0},
+       {replace(kBase, "unit = \"s\"\n", ""), "requirement.r1.unit", 8, 0},
+       "missing required key 'unit'"},
+      {"string for a number",
+       {replace(case_text, "true_airspeed_ft_s = 726.5", "true_airspeed_ft_s = \"726.5\""),
+        "condition.cruise.true_airspeed_ft_s", 10, 22},
+       {replace(kBase, "limit = 1.4", "limit = \"1.4\""), "requirement.r1.limit", 19, 9},
+       "expected a number, got a string"},
+      {"integer for a string",
+       {replace(case_text, "category = \"B\"", "category = 2"), "condition.cruise.category", 9, 12},
+       {replace(kBase, "title = \"roll mode\"", "title = 2"), "requirement.r1.title", 11, 9},
+       "expected a string, got an integer"},
+      {"NaN",
+       {replace(case_text, "Y_p = -1.3365", "Y_p = nan"), "condition.cruise.derivatives.Y_p", 18,
+        7},
+       {no_limit + "limit = 1.4\n" + replace(kCurveTail, "[-200.0, 0.6]", "[-200.0, nan]"),
+        "curves.c.points[2][1]", 24, 47},
+       "expected a finite number, got nan"},
+      {"element without its id",
+       {replace(case_text, "id = \"cruise\"\n", ""), "condition[0].id", 7, 0},
+       {replace(kBase, "id = \"r1\"\n", ""), "requirement[0].id", 8, 0},
+       "missing required key 'id'"},
+      {"TOML syntax",
+       {replace(case_text, "true_airspeed_ft_s = 726.5", "true_airspeed_ft_s = 726.5.5"), "", 10,
+        0},
+       {replace(kBase, "limit = 1.4", "limit = 1.4.5"), "", 19, 0},
+       "TOML syntax error: "},
+  };
+  for (const auto& r : rows) {
+    CAPTURE(r.mistake);
+    std::string messages[2];
+    for (int kind = 0; kind < 2; ++kind) {
+      const Site& site = kind == 0 ? r.in_case : r.in_criteria;
+      const std::string file = kind == 0 ? "c.toml" : "test.toml";
+      CAPTURE(file);
+      try {
+        if (kind == 0) {
+          (void)parse_case(site.text, file);
+        } else {
+          (void)parse_criteria(site.text, file);
+        }
+        FAIL("accepted");
+      } catch (const InputError& e) {
+        CHECK(e.where().file == file);
+        CHECK(e.where().key == site.key);
+        CHECK(e.where().line == site.line);
+        CHECK(e.where().column >= 1);
+        if (site.column) CHECK(e.where().column == site.column);
+        CHECK_THAT(e.message(), Catch::StartsWith(r.message));
+        messages[kind] = e.message();
+      }
+    }
+    // Word for word the same up to the list of known keys (which differs by table).
+    CHECK(messages[0].substr(0, messages[0].find(" (known keys:")) ==
+          messages[1].substr(0, messages[1].find(" (known keys:")));
+  }
 }

@@ -227,6 +227,7 @@ TEST_CASE(
   const Trace trace(rec.t, channels);
   const auto a = evaluation::analyze_recorded(trace, "three.csv", nullptr, {});
   const auto& seg = a.segmentation.segments;
+  INFO(flighttest::segmentation_summary(a.segmentation));
   REQUIRE(seg.size() == 3);
   CHECK(seg[0].kind == ManeuverKind::rudder_doublet);
   CHECK(seg[1].kind == ManeuverKind::aileron_step);

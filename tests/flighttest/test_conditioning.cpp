@@ -1,6 +1,6 @@
 #include <catch2/catch.hpp>
-#include <chrono>
 #include <cmath>
+#include <complex>
 #include <limits>
 #include <random>
 #include <string>
@@ -219,6 +219,8 @@ TEST_CASE("conditioning: Hampel filter removes spikes - keeps steps", "[flightte
 TEST_CASE("conditioning: Dutch-roll frequency estimate and the cut-off", "[flighttest][cond]") {
   const double dt = 0.01, wd = 1.3;
   const auto t = uniform_time(dt, 9001);  // 90 s
+  std::mt19937 rng(7);
+  std::normal_distribution<double> noise(0.0, 0.05);
   std::vector<double> beta(t.size()), da(t.size());
   for (std::size_t i = 0; i < t.size(); ++i) {
     const double a = t[i] > 10.0 ? t[i] - 10.0 : 0.0;
@@ -228,20 +230,187 @@ TEST_CASE("conditioning: Dutch-roll frequency estimate and the cut-off", "[fligh
   const auto est = estimate_oscillation_frequency_rad_s(beta, dt);
   REQUIRE(est);
   CHECK(*est == Approx(wd).epsilon(0.02));
-  const auto out = condition_trace(Trace(t, {{"beta", "deg", beta}, {"delta_a", "deg", da}}));
+  auto noisy = beta;
+  for (auto& v : noisy) v += noise(rng);
+  // No roll-rate channel: no roll-mode estimate, the fallback tau_R 0.2 s (0.796 Hz) is
+  // faster than the Dutch roll (0.207 Hz) and sets fc = 10 x 0.796 Hz.
+  const auto out = condition_trace(Trace(t, {{"beta", "deg", noisy}, {"delta_a", "deg", da}}));
   CHECK(out.report.filtered);
   CHECK(out.report.dutch_roll_frequency_source == "estimated from beta (periodogram peak)");
-  CHECK(out.report.filter_cutoff_hz == Approx(5.0 * wd / (2 * kPi)).epsilon(0.02));
+  CHECK(out.report.dutch_roll_frequency_rad_s == Approx(wd).epsilon(0.02));
+  CHECK(out.report.roll_mode_source.rfind("assumed", 0) == 0);
+  CHECK(out.report.filter_cutoff_hz == Approx(10.0 / (2 * kPi * 0.2)));
+  CHECK(out.report.cutoff_reason.find("roll-mode corner") != std::string::npos);
   CHECK(out.report.filtered_channels == std::vector<std::string>{"beta"});
+  CHECK(out.trace.metadata().at("lowpass_channels") == "beta");
+  CHECK(std::stod(out.trace.metadata().at("lowpass_cutoff_hz")) ==
+        Approx(out.report.filter_cutoff_hz));
   // Flat or short data: no estimate.
   CHECK_FALSE(estimate_oscillation_frequency_rad_s(std::vector<double>(9001, 1.0), dt));
   CHECK_FALSE(estimate_oscillation_frequency_rad_s(std::vector<double>(100, 1.0), dt));
-  // Given frequency is used as is.
+  // Given modes are used as they are; the faster one sets fc.
   ConditioningOptions o;
   o.dutch_roll_frequency_rad_s = 2.0;
-  const auto given = condition_trace(Trace(t, {{"beta", "deg", beta}}), o);
+  o.roll_mode_time_constant_s = 1.0;  // 1 rad/s: slower than the Dutch roll
+  const auto given = condition_trace(Trace(t, {{"beta", "deg", noisy}}), o);
   CHECK(given.report.dutch_roll_frequency_source == "given");
-  CHECK(given.report.filter_cutoff_hz == Approx(5.0 * 2.0 / (2 * kPi)));
+  CHECK(given.report.roll_mode_source == "given");
+  CHECK(given.report.filter_cutoff_hz == Approx(10.0 * 2.0 / (2 * kPi)));
+  CHECK(given.report.cutoff_reason.find("Dutch-roll frequency") != std::string::npos);
+  o.roll_mode_time_constant_s = 0.25;  // 4 rad/s: faster
+  CHECK(condition_trace(Trace(t, {{"beta", "deg", noisy}}), o).report.filter_cutoff_hz ==
+        Approx(10.0 * 4.0 / (2 * kPi)));
+  o.cutoff_to_mode_ratio = 5.0;
+  CHECK(condition_trace(Trace(t, {{"beta", "deg", noisy}}), o).report.filter_cutoff_hz ==
+        Approx(5.0 * 4.0 / (2 * kPi)));
+}
+
+TEST_CASE("conditioning: Dutch-roll frequency from a 20-s record", "[flighttest][cond]") {
+  // A doublet-like start, then a damped Dutch roll (zeta 0.1) with a spiral ramp, 20 s in
+  // all, 20-100 Hz, omega_d 0.5-3 rad/s. The old rule (a record of 2 / 0.05 Hz = 40 s) gave
+  // no estimate; the cut-off needs the frequency within its margin, 10 % is asked here.
+  for (double rate : {20.0, 50.0, 100.0}) {
+    for (double wd : {0.5, 0.8, 1.5, 3.0}) {
+      const double dt = 1.0 / rate, sig = 0.1 * wd;
+      const auto t = uniform_time(dt, static_cast<std::size_t>(20.0 * rate) + 1);
+      std::vector<double> beta(t.size());
+      for (std::size_t i = 0; i < t.size(); ++i) {
+        const double a = t[i] > 1.0 ? t[i] - 1.0 : 0.0;
+        beta[i] = 0.02 * a + 2.0 * std::exp(-sig * a) * std::sin(wd * a);
+      }
+      const auto est = estimate_oscillation_frequency_rad_s(beta, dt);
+      INFO("rate " << rate << " omega_d " << wd);
+      REQUIRE(est);
+      CHECK(*est == Approx(wd).epsilon(0.10));
+    }
+  }
+  // 1.5 cycles are needed: 0.3 rad/s (T = 21 s) in a 20-s record is not estimated.
+  const auto t = uniform_time(0.05, 401);
+  std::vector<double> slow(t.size());
+  for (std::size_t i = 0; i < t.size(); ++i) slow[i] = std::sin(0.3 * t[i]);
+  CHECK_FALSE(estimate_oscillation_frequency_rad_s(slow, 0.05));
+}
+
+TEST_CASE("conditioning: the cut-off margin bounds the error on a mode", "[flighttest][cond]") {
+  // A mode e^{s t} through the forward-backward filter comes out as H(s) e^{s t},
+  // H(s) = 1/(1 + (s/omega_c)^4): |H - 1| <= r^4/(1 - r^4), r = |s|/omega_c (the header's
+  // bound; 1e-4 at the default M = 10). Damped sinusoids and a decaying exponential at
+  // r = 1/10 and 1/5, far from the record ends: the filtered signal against the analytic
+  // H(s) e^{s t} (complex arithmetic) and against the bound.
+  struct Row {
+    double sigma, omega, margin;
+  };
+  for (const Row row : {Row{-0.1, 1.4, 10.0}, Row{-0.5, 3.0, 10.0}, Row{-2.0, 0.0, 10.0},
+                        Row{-0.1, 1.4, 5.0}, Row{-5.0, 0.0, 5.0}}) {
+    const double dt = 0.005;
+    const std::complex<double> s(row.sigma, row.omega);
+    const double wc = row.margin * std::abs(s);
+    const auto t = uniform_time(dt, 4001);  // 20 s, time from the middle
+    std::vector<double> y(t.size());
+    for (std::size_t i = 0; i < t.size(); ++i) y[i] = std::exp(s * (t[i] - 10.0)).real();
+    const auto x = y;
+    REQUIRE(lowpass_zero_phase(y, dt, wc / (2 * kPi)));
+    const std::complex<double> h = 1.0 / (1.0 + std::pow(s / wc, 4));
+    const double r4 = std::pow(1.0 / row.margin, 4);
+    double worst = 0.0, worst_model = 0.0;
+    for (std::size_t i = 1000; i <= 3000; ++i) {  // 5 s from either end
+      const double e = std::exp(s * (t[i] - 10.0)).real();
+      const double env = std::abs(std::exp(s * (t[i] - 10.0)));
+      worst = std::max(worst, std::abs(y[i] - x[i]) / env);
+      worst_model =
+          std::max(worst_model, std::abs(y[i] - (h * std::exp(s * (t[i] - 10.0))).real()) / env);
+      (void)e;
+    }
+    INFO("s = " << row.sigma << " + j " << row.omega << ", M = " << row.margin);
+    CHECK(worst <= r4 / (1.0 - r4) * 1.01);
+    CHECK(worst_model < 0.05 * r4);  // the filter is H(s) on the mode (bilinear warping aside)
+  }
+}
+
+TEST_CASE("conditioning: noise decides whether a channel is filtered", "[flighttest][cond]") {
+  // White noise of sigma on a 2-deg sinusoid: the fourth-difference estimate recovers sigma
+  // (within 10 %, 6000 samples) and the channel is filtered only above 1e-3 x amplitude.
+  const double dt = 0.01;
+  const auto t = uniform_time(dt, 6001);
+  struct Row {
+    double sigma;
+    bool filtered;
+  };
+  for (const Row row : {Row{0.0, false}, Row{0.0005, false}, Row{0.01, true}, Row{0.1, true}}) {
+    std::mt19937 rng(11);
+    std::normal_distribution<double> noise(0.0, 1.0);
+    std::vector<double> beta(t.size());
+    for (std::size_t i = 0; i < t.size(); ++i) {
+      beta[i] = 2.0 * std::sin(1.3 * t[i]) + row.sigma * noise(rng);
+    }
+    const double est = estimate_noise_sigma(beta);
+    INFO("sigma " << row.sigma << " estimate " << est);
+    if (row.sigma > 0.0) {
+      CHECK(est == Approx(row.sigma).epsilon(0.10));
+    } else {
+      CHECK(est < 1e-6);  // (1.3 x 0.01)^4 x 2 / sqrt 70: the sinusoid's own share
+    }
+    ConditioningOptions o;
+    o.dutch_roll_frequency_rad_s = 1.3;
+    o.roll_mode_time_constant_s = 1.0;
+    const auto out = condition_trace(Trace(t, {{"beta", "deg", beta}}), o);
+    REQUIRE(out.report.channel_noise.size() == 1);
+    const auto& cn = out.report.channel_noise.front();
+    CHECK(cn.channel == "beta");
+    CHECK(cn.amplitude == Approx(2.0).margin(0.02 + 3.0 * row.sigma));  // the noisy range
+    CHECK(cn.filtered == row.filtered);
+    CHECK(out.report.filtered == row.filtered);
+    CHECK(cn.reason.find(row.filtered ? "low-passed" : "not filtered") != std::string::npos);
+  }
+}
+
+TEST_CASE("conditioning: roll-mode time constant from the roll equation", "[flighttest][cond]") {
+  // p-dot = -p / tau + L_beta beta + L_da delta_a with a Dutch-roll sideslip driving p
+  // (coupling), an aileron doublet and a pulse; integrated exactly per sample (beta and the
+  // aileron piecewise constant over a 1-ms substep): the fit returns tau within 3 % at
+  // 100 Hz and 12 % at 20 Hz (the inputs' edges fall between samples; the cut-off's margin
+  // absorbs 30 %).
+  for (double tau : {0.2, 0.5, 1.0, 2.0}) {
+    for (double rate : {20.0, 100.0}) {
+      const double dt = 1.0 / rate, h = 0.001;
+      const auto t = uniform_time(dt, static_cast<std::size_t>(30.0 * rate) + 1);
+      std::vector<double> p(t.size()), beta(t.size()), da(t.size());
+      auto beta_of = [](double x) {
+        return x > 3.0 ? 1.0 * std::exp(-0.1 * (x - 3.0)) * std::sin(1.5 * (x - 3.0)) : 0.0;
+      };
+      auto da_of = [](double x) {
+        return (x > 3.0 && x <= 4.0)     ? 3.0
+               : (x > 4.0 && x <= 5.0)   ? -3.0
+               : (x > 12.0 && x <= 14.0) ? 4.0
+                                         : 0.0;
+      };
+      double state = 0.0, now = 0.0;
+      for (std::size_t i = 0; i < t.size(); ++i) {
+        while (now < t[i] - 1e-12) {
+          const double u = 2.0 * beta_of(now + 0.5 * h) + 1.5 * da_of(now + 0.5 * h);
+          const double a = std::exp(-h / tau);
+          state = a * state + (1.0 - a) * tau * u;
+          now += h;
+        }
+        p[i] = state;
+        beta[i] = beta_of(t[i]);
+        da[i] = da_of(t[i]);
+      }
+      const auto est = estimate_roll_mode_time_constant_s(
+          Trace(t, {{"p", "deg/s", p}, {"beta", "deg", beta}, {"delta_a", "deg", da}}));
+      INFO("tau " << tau << " rate " << rate);
+      REQUIRE(est);
+      CHECK(*est == Approx(tau).epsilon(rate >= 100.0 ? 0.03 : 0.12));
+    }
+  }
+  // No roll excitation (p is noise only), or no p: no estimate.
+  const auto t = uniform_time(0.01, 3001);
+  std::mt19937 rng(3);
+  std::normal_distribution<double> noise(0.0, 0.1);
+  std::vector<double> p(t.size());
+  for (auto& v : p) v = noise(rng);
+  CHECK_FALSE(estimate_roll_mode_time_constant_s(Trace(t, {{"p", "deg/s", p}})));
+  CHECK_FALSE(estimate_roll_mode_time_constant_s(Trace(t, {{"beta", "deg", p}})));
 }
 
 TEST_CASE("conditioning: bad data never throws", "[flighttest][cond]") {
@@ -294,7 +463,6 @@ TEST_CASE("conditioning: absurd time stamps are refused before anything is alloc
     INFO(row.what);
     const Trace trace(row.time, {{"beta", "deg", {0, 1, 0, -1, 0, 1}}},
                       {{"source", "flight_17.csv"}});
-    const auto start = std::chrono::steady_clock::now();
     try {
       (void)condition_trace(trace, o);
       FAIL("not refused");
@@ -304,8 +472,8 @@ TEST_CASE("conditioning: absurd time stamps are refused before anything is alloc
       CHECK_THAT(e.what(), Catch::StartsWith("flight_17.csv: time: "));
       CHECK_THAT(e.message(), Catch::Contains(row.message));
     }
-    // Generous bound: the old code took 21 s (1e4 s) or never returned.
-    CHECK(std::chrono::steady_clock::now() - start < std::chrono::seconds(5));
+    // Refused before allocating (the old code took 21 s for 1e4 s or never returned); no
+    // wall-clock bound here, the CTest timeout catches a relapse.
   }
   // The default budget: 5e7 samples; the 1e4-s file (1e6 samples) is then accepted...
   const Trace wide({0.0, 0.01, 0.02, 0.03, 0.04, 1e4}, {{"beta", "deg", {0, 1, 0, -1, 0, 1}}});

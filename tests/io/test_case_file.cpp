@@ -123,11 +123,12 @@ TEST_CASE("bad case files: one clear message naming file - line and key", "[io][
   const Bad cases[] = {
       {"syntax error", edit(good, "id = \"cruise\"", "id = \"cruise"), "c.toml:"},
       {"missing derivative", edit(good, "N_beta = 0.72048\n", ""),
-       "condition.cruise.derivatives.N_beta: missing required key"},
+       "condition.cruise.derivatives.N_beta: missing required key 'N_beta'"},
       {"unknown key", edit(good, "category = \"B\"", "category = \"B\"\nwing_sweep = 35"),
-       "condition[0].wing_sweep: unknown key"},
+       "c.toml:10:1: condition.cruise.wing_sweep: unknown key 'wing_sweep' (known keys: id, "
+       "name, category, "},
       {"non-numeric value", edit(good, "Y_p = -1.3365", "Y_p = \"-1.3365\""),
-       "condition.cruise.derivatives.Y_p: expected a number"},
+       "c.toml:18:7: condition.cruise.derivatives.Y_p: expected a number, got a string"},
       {"non-positive speed", edit(good, "true_airspeed_ft_s = 726.5", "true_airspeed_ft_s = 0"),
        "true_airspeed_ft_s: must be positive"},
       {"non-positive inertia",
@@ -171,7 +172,8 @@ TEST_CASE("bad case files: one clear message naming file - line and key", "[io][
             "  type = \"transfer_function\"\n  input = \"gain\"\n  gain = 20.0\n  poles = [-20.0]",
             "  type = \"gain\"\n  input = \"gain\"\n  gain = 20.0"),
        "algebraic loop"},
-      {"NaN", edit(good, "Y_p = -1.3365", "Y_p = nan"), "expected a finite number"},
+      {"NaN", edit(good, "Y_p = -1.3365", "Y_p = nan"),
+       "c.toml:18:7: condition.cruise.derivatives.Y_p: expected a finite number, got nan"},
       {"unknown aircraft class", edit(good, "class = \"III\"", "class = \"V\""),
        "aircraft.class: unknown aircraft Class 'V'"},
       {"complex pair listed twice",
@@ -184,7 +186,8 @@ TEST_CASE("bad case files: one clear message naming file - line and key", "[io][
       {"output unit on a limiter",
        edit(good, "limit_deg = \"rudder_limit_deg\"",
             "limit_deg = \"rudder_limit_deg\"\n  output_unit = \"ft/s^2\""),
-       "output_unit: unknown key"},
+       "configuration.yd.block.limiter.output_unit: unknown key 'output_unit' (known keys: id, "
+       "type, input, limit_deg, note, source)"},
   };
   for (const auto& b : cases) {
     INFO(b.what);
@@ -392,6 +395,85 @@ TEST_CASE("incomplete or contradictory published-data keys are refused where wri
       CHECK(e.where().line > 0);
       CHECK(e.where().key == r.key);
       CHECK_THAT(e.what(), Catch::Contains(r.message));
+    }
+  }
+}
+
+TEST_CASE("every array of tables names its elements by id in key paths", "[io][case][paths]") {
+  // The same mistakes at every level of a case file: the key path names the element by its
+  // id (condition.cruise, configuration.yd.block.washout, test_plan.x), by position where the
+  // element has no id ([[published]], [[waiver]], array entries); the line is the mistake's.
+  const std::string good = slurp(data_path("cases/example_dimensional.toml"));
+  const std::string plan =
+      "\n[[test_plan]]\nid = \"x\"\nkind = \"aileron-step\"\npurpose = \"custom\"\n"
+      "magnitude_deg = 1\nduration_s = 5\n";
+  const std::string published =
+      "\n[[published]]\ncondition = \"cruise\"\nconfiguration = \"yd\"\n"
+      "values = { dutch_roll_damping_ratio = 0.1 }\n";
+  const std::string waiver =
+      "\n[[waiver]]\nrequirement = \"3.3.2.4\"\nreason = \"r\"\nreference = \"DR-1\"\n";
+  struct Row {
+    const char* what;
+    std::string text;
+    std::string key, message;
+    std::string line_text;  // the line the error must point at (its first occurrence)
+  };
+  const Row rows[] = {
+      {"top level", "colour = 1\n" + good, "colour", "unknown key 'colour' (known keys: format, ",
+       "colour = 1"},
+      {"aircraft", edit(good, "class = \"III\"", "class = \"III\"\ncolour = 1"), "aircraft.colour",
+       "unknown key 'colour' (known keys: name, class, ", "colour = 1"},
+      {"condition", edit(good, "category = \"B\"", "category = 2"), "condition.cruise.category",
+       "expected a string, got an integer", "category = 2"},
+      {"condition parameters", edit(good, "K_r = 0.5", "K_r = \"0.5\""),
+       "condition.cruise.parameters.K_r", "expected a number, got a string", "K_r = \"0.5\""},
+      {"quoted parameter name", edit(good, "K_r = 0.5", "K_r = 0.5\n\"K.q\" = true"),
+       "condition.cruise.parameters.\"K.q\"", "expected a number, got a boolean", "\"K.q\" = true"},
+      {"derivative of the other form", edit(good, "N_beta = 0.72048", "C_n_beta = 0.1"),
+       "condition.cruise.derivatives.C_n_beta",
+       "unknown key 'C_n_beta' (known keys: form, unit, primed, axes, side_force, source, Y_beta, ",
+       "C_n_beta = 0.1"},
+      {"mass", edit(good, "trim_alpha_deg = 0.0", "trim_alpha_deg = 0.0\nmass = { colour = 1 }"),
+       "condition.cruise.mass.colour", "unknown key 'colour' (known keys: density_slug_ft3, ",
+       "mass = { colour = 1 }"},
+      {"configuration", edit(good, "rudder_output = \"limiter\"", "rudder_output = 4"),
+       "configuration.yd.rudder_output", "expected a string, got an integer", "rudder_output = 4"},
+      {"configuration boolean",
+       edit(good, "rudder_output = \"limiter\"",
+            "rudder_output = \"limiter\"\naccelerometer_side_force_only = 1"),
+       "configuration.yd.accelerometer_side_force_only", "expected a boolean, got an integer",
+       "accelerometer_side_force_only = 1"},
+      {"block", edit(good, "  type = \"transfer_function\"\n  input = \"r\"", "  input = \"r\""),
+       "configuration.yd.block.washout.type", "missing required key 'type'",
+       "[[configuration.block]]"},
+      {"block array entry", edit(good, "poles = [-20.0]", "poles = [\"-20\"]"),
+       "configuration.yd.block.servo.poles[0]", "expected a number, got a string",
+       "poles = [\"-20\"]"},
+      {"complex root part", edit(good, "poles = [-20.0]", "poles = [[-20.0, \"5\"]]"),
+       "configuration.yd.block.servo.poles[0][1]", "expected a number, got a string",
+       "poles = [[-20.0, \"5\"]]"},
+      {"test plan", good + plan + "colour = 1\n", "test_plan.x.colour",
+       "unknown key 'colour' (known keys: id, kind, ", "colour = 1"},
+      {"published values", edit(good + published, "{ dutch_roll_damping_ratio", "{ colour"),
+       "published[0].values.colour", "unknown metric 'colour'", "values = { colour"},
+      {"published", good + published + "colour = 1\n", "published[0].colour",
+       "unknown key 'colour' (known keys: condition, ", "colour = 1"},
+      {"waiver", good + waiver + "colour = 1\n", "waiver[0].colour",
+       "unknown key 'colour' (known keys: requirement, ", "colour = 1"},
+  };
+  for (const auto& r : rows) {
+    CAPTURE(r.what);
+    const auto at = r.text.find(r.line_text);
+    REQUIRE(at != std::string::npos);
+    const long line = 1 + static_cast<long>(std::count(r.text.begin(), r.text.begin() + at, '\n'));
+    try {
+      (void)parse_case(r.text, "c.toml");
+      FAIL("accepted");
+    } catch (const InputError& e) {
+      CHECK(e.where().key == r.key);
+      CHECK_THAT(e.message(), Catch::StartsWith(r.message));
+      CHECK(e.where().line == line);
+      CHECK(e.where().column >= 1);
     }
   }
 }

@@ -1,5 +1,4 @@
 #include <catch2/catch.hpp>
-#include <chrono>
 #include <cmath>
 #include <cstring>
 #include <limits>
@@ -234,6 +233,10 @@ TEST_CASE("csv: malformed corpus gives InputError with line and column", "[io][c
       {"infinite_value.csv", 2, 5, "beta_deg", "infinite"},
       {"binary_garbage.csv", 3, 5, "", "NUL byte"},
       {"binary_header.csv", 1, 5, "", "control character 0x02"},
+      {"decimal_comma_without_option.csv", 3, 1, "time", "give csv.decimal = \",\""},
+      {"irig_hour_out_of_range.csv", 4, 1, "time", "hour 24 is not 0-23"},
+      {"time_is_text.csv", 2, 1, "time_s", "'start' is not a number; time must be numbers"},
+      {"iso_zone_on_some_stamps.csv", 3, 1, "time", "has no time zone"},
   };
   for (const auto& b : corpus) {
     INFO(b.file);
@@ -259,7 +262,6 @@ TEST_CASE("csv: a 2 GB line stops at the cap - quickly", "[io][csv]") {
   std::istream in(&source);
   CsvReadOptions o;
   o.source_name = "endless.csv";
-  const auto start = std::chrono::steady_clock::now();
   try {
     (void)read_csv(in, o);
     FAIL("accepted a 2 GB line");
@@ -268,10 +270,8 @@ TEST_CASE("csv: a 2 GB line stops at the cap - quickly", "[io][csv]") {
     CHECK(e.where().column == (1L << 20) + 1);
     CHECK_THAT(e.message(), Catch::Contains("longer than 1048576 bytes"));
   }
-  const double seconds =
-      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-  CHECK(source.produced <= (std::size_t{4} << 20));  // read at most a few MiB of it
-  CHECK(seconds < 1.0);
+  // Stops after the cap: it reads at most a few MiB of the 2 GB (a count, not a timing).
+  CHECK(source.produced <= (std::size_t{4} << 20));
   // Also after a valid header, on a later line.
   const std::string text = "time_s,x\n0,1\n" + std::string(300, '1') + "\n";
   o.max_line_bytes = 256;
@@ -281,13 +281,13 @@ TEST_CASE("csv: a 2 GB line stops at the cap - quickly", "[io][csv]") {
 }
 
 TEST_CASE("csv: 100k-column headers are checked for duplicates in linear time", "[io][csv]") {
-  // A quadratic duplicate check took 51 s at 40k columns and over a minute at 100k.
+  // A quadratic duplicate check took 51 s at 40k columns and over a minute at 100k (no
+  // wall-clock bound here: timings belong to bench/; the CTest timeout catches a relapse).
   constexpr std::size_t kColumns = 100000;
   std::string header = "time_s";
   for (std::size_t k = 1; k < kColumns; ++k) header += ",c" + std::to_string(k);
   std::string row = "0";
   for (std::size_t k = 1; k < kColumns; ++k) row += ",0";
-  const auto start = std::chrono::steady_clock::now();
   SECTION("without duplicates: accepted, as a table and as a trace") {
     const auto t = parse(header + "\n" + row + "\n1" + row.substr(1) + "\n");
     CHECK(t.columns.size() == kColumns);
@@ -324,8 +324,6 @@ TEST_CASE("csv: 100k-column headers are checked for duplicates in linear time", 
     CHECK(e.where().key == "y_deg [deg]");
     CHECK(e.message() == "duplicate column name 'y_deg'");
   }
-  // Generous bound (no timing tests otherwise): quadratic code takes minutes here.
-  CHECK(std::chrono::steady_clock::now() - start < std::chrono::seconds(5));
 }
 
 TEST_CASE("csv: odd but valid input", "[io][csv]") {
@@ -382,4 +380,230 @@ TEST_CASE("csv: the published Appendix D traces read as they are", "[io][csv]") 
   CHECK(t.channel("p_ocr_damaged").unit == "");
   CHECK(std::isnan(t.values("p")[0]));  // "left empty" in the transcription
   CHECK(t.values("p")[1] == 0.07106);
+}
+
+TEST_CASE("csv: the time column is found in any case", "[io][csv]") {
+  for (const std::string header : {"time", "Time", "TIME", "t", "T", "Time [s]", "TIME_s"}) {
+    INFO(header);
+    std::istringstream in(header + ",beta_deg\n0,1\n0.5,2\n");
+    const Trace t = read_trace_csv(in);
+    CHECK(t.time() == std::vector<double>{0.0, 0.5});
+    CHECK(t.channels().size() == 1);
+  }
+}
+
+TEST_CASE("csv: IRIG and ISO 8601 time stamps are seconds from the first sample", "[io][csv]") {
+  // Expected seconds by hand from the calendar (day of year, month lengths, leap years).
+  struct Row {
+    std::string label;
+    std::vector<std::string> stamps;
+    std::vector<double> seconds;
+    CsvTimeFormat format;
+  };
+  const std::vector<Row> rows{
+      {"irig in one second",
+       {"212:13:31:52.350", "212:13:31:52.360", "212:13:31:52.400"},
+       {0.0, 0.01, 0.05},
+       CsvTimeFormat::irig},
+      {"irig across midnight",
+       {"212:23:59:59.995", "213:00:00:00.005"},
+       {0.0, 0.01},
+       CsvTimeFormat::irig},
+      {"irig across the hour",
+       {"212:13:59:59.5", "212:14:00:00.5"},
+       {0.0, 1.0},
+       CsvTimeFormat::irig},
+      {"irig whole seconds - the whole year",
+       {"001:00:00:00", "001:00:00:01", "366:23:59:59"},
+       {0.0, 1.0, 365.0 * 86400.0 + 86399.0},
+       CsvTimeFormat::irig},
+      {"irig short day - many fraction digits",
+       {"5:00:00:00.1234567890123456789", "5:00:00:01.25"},
+       {0.0, 1.25 - 0.123456789012345},
+       CsvTimeFormat::irig},
+      {"iso Z",
+       {"2026-12-15T10:31:52.350Z", "2026-12-15T10:31:52.360Z"},
+       {0.0, 0.01},
+       CsvTimeFormat::iso8601},
+      {"iso across New Year",
+       {"2026-12-31T23:59:59.5Z", "2027-01-01T00:00:00.5Z"},
+       {0.0, 1.0},
+       CsvTimeFormat::iso8601},
+      {"iso leap day",
+       {"2024-02-28T12:00:00Z", "2024-02-29T12:00:00Z", "2024-03-01T12:00:00Z"},
+       {0.0, 86400.0, 172800.0},
+       CsvTimeFormat::iso8601},
+      {"iso zones (09:00Z - 09:30Z - 10:00Z)",
+       {"2026-12-15T10:00:00+01:00", "2026-12-15T09:30:00Z", "2026-12-15T05:00:00-0500"},
+       {0.0, 1800.0, 3600.0},
+       CsvTimeFormat::iso8601},
+      {"iso without zone - blank separator",
+       {"2026-12-15 10:31:52", "2026-12-15 10:31:53.25"},
+       {0.0, 1.25},
+       CsvTimeFormat::iso8601},
+      {"numbers are not shifted", {"0.5", "1"}, {0.5, 1.0}, CsvTimeFormat::number},
+  };
+  for (const auto& row : rows) {
+    INFO(row.label);
+    std::string text = "time,beta_deg\n";
+    for (const auto& s : row.stamps) text += s + ",1\n";
+    const auto table = parse(text);
+    CHECK(table.time_format == row.format);
+    if (row.format != CsvTimeFormat::number) {
+      CHECK(table.time_origin == row.stamps.front());
+      CHECK(table.time_origin_line == 2);
+    }
+    std::istringstream in(text);
+    const Trace t = read_trace_csv(in);
+    REQUIRE(t.size() == row.seconds.size());
+    for (std::size_t i = 0; i < t.size(); ++i) {
+      CHECK(t.time()[i] == Approx(row.seconds[i]).margin(1e-12));
+    }
+    if (row.format == CsvTimeFormat::number) {
+      CHECK_FALSE(t.metadata().count("note.time_base"));
+    } else {
+      CHECK_THAT(t.metadata().at("note.time_base"), Catch::Contains(row.stamps.front()));
+    }
+  }
+  // A comma before the fraction (ISO 8601 allows it) in a ';' file.
+  const auto comma = parse("time;x\n212:13:31:52,25;1\n212:13:31:53,5;2\n");
+  CHECK(comma.columns[0].values[1] == Approx(1.25).margin(1e-12));
+}
+
+TEST_CASE("csv: bad time stamps are errors at the field", "[io][csv]") {
+  struct Bad {
+    std::string label;
+    std::string rows;  // after the header "time,x"
+    long line;
+    std::string message;
+    CsvTimeFormat format = CsvTimeFormat::automatic;
+  };
+  const std::vector<Bad> bad{
+      {"day 0", "000:00:00:00.0,1\n", 2, "day of year 0 is not 1-366"},
+      {"day 367", "367:00:00:00,1\n", 2, "day of year 367 is not 1-366"},
+      {"minute 60", "212:13:60:00,1\n", 2, "minute 60 is not 0-59"},
+      {"second 60", "212:13:31:60,1\n", 2, "second 60 is not 0-59"},
+      {"no digit after the point", "212:13:31:52.,1\n", 2, "no digit after the decimal"},
+      {"trailing text", "212:13:31:52.350 UTC,1\n", 2, "unexpected ' UTC'"},
+      {"New Year", "366:23:59:59.9,1\n001:00:00:00.0,2\n", 3, "IRIG time has no year"},
+      {"duplicate stamp", "212:13:31:52.350,1\n212:13:31:52.350,2\n", 3, "duplicate time"},
+      {"a number among stamps", "212:13:31:52.350,1\n5,2\n", 3, "'5' is not an IRIG time stamp"},
+      {"a stamp among numbers", "0,1\n212:13:31:52.350,2\n", 3,
+       "'212:13:31:52.350' is not a number (an IRIG time stamp)"},
+      {"iso 30 February", "2026-02-30T00:00:00Z,1\n", 2, "day 30 is not 1-28 (2026-02)"},
+      {"iso month 13", "2026-13-01T00:00:00Z,1\n", 2, "month 13 is not 1-12"},
+      {"iso bad zone", "2026-12-15T10:00:00+1,1\n", 2, "expected a zone"},
+      {"iso zone too far", "2026-12-15T10:00:00+24:00,1\n", 2, "out of range"},
+      {"iso without time", "2026-12-15,1\n", 2, "expected 'T' and hh:mm:ss"},
+      {"iso hour 24", "2026-12-15T24:00:00Z,1\n", 2, "hour 24 is not 0-23"},
+      {"irig format given - a number", "0.5,1\n", 2, "'0.5' is not an IRIG time stamp",
+       CsvTimeFormat::irig},
+      {"number format given - a stamp", "212:13:31:52.350,1\n", 2,
+       "is not a number (an IRIG time stamp)", CsvTimeFormat::number},
+      {"iso format given - an irig stamp", "212:13:31:52.350,1\n", 2,
+       "is not an ISO 8601 time stamp", CsvTimeFormat::iso8601},
+  };
+  for (const auto& b : bad) {
+    INFO(b.label);
+    CsvReadOptions o;
+    o.time_format = b.format;
+    const auto e = parse_error("time,x\n" + b.rows, o);
+    CHECK(e.where().line == b.line);
+    CHECK(e.where().column == 1);
+    CHECK(e.where().key == "time");
+    CHECK_THAT(e.message(), Catch::Contains(b.message));
+  }
+}
+
+TEST_CASE("csv: decimal comma", "[io][csv]") {
+  CsvReadOptions o;
+  o.decimal_separator = ',';
+  for (const std::string text :
+       {"time;beta_deg\n0;1,25\n0,5;-2,5e-1\n", "time\tbeta_deg\n0\t1,25\n0,5\t-2,5e-1\n"}) {
+    std::istringstream in(text);
+    const Trace t = read_trace_csv(in, o);
+    CHECK(t.time() == std::vector<double>{0.0, 0.5});
+    CHECK(t.values("beta") == std::vector<double>{1.25, -0.25});
+  }
+  struct Bad {
+    std::string label;
+    std::string text;
+    long line, column;
+    std::string message;
+  };
+  const std::vector<Bad> bad{
+      {"',' delimiter", "time,beta_deg\n0,1\n", 1, 1, "is ambiguous"},
+      {"a point in a number", "time;beta_deg\n0;1.234\n", 2, 3,
+       "a thousands separator or a decimal point? Ambiguous"},
+      {"a point in the time", "time;beta_deg\n0.5;1\n", 2, 1, "Ambiguous"},
+  };
+  for (const auto& b : bad) {
+    INFO(b.label);
+    const auto e = parse_error(b.text, o);
+    CHECK(e.where().line == b.line);
+    CHECK(e.where().column == b.column);
+    CHECK_THAT(e.message(), Catch::Contains(b.message));
+  }
+  // Text with points is text, not an ambiguous number.
+  std::istringstream in("time;date;beta_deg\n0;15.12.2026;1,5\n1;15.12.2026;2\n");
+  const Trace t = read_trace_csv(in, o);
+  CHECK(t.values("beta") == std::vector<double>{1.5, 2.0});
+  CHECK_THAT(t.metadata().at("note.text_columns"), Catch::Contains("'date'"));
+  // Without the option a decimal-comma column is refused with the hint, not skipped as text.
+  const auto e = parse_error("time;beta_deg\n0;1,5\n1;2,5\n");
+  CHECK(e.where().line == 2);
+  CHECK(e.where().column == 3);
+  CHECK(e.where().key == "beta_deg");
+  CHECK_THAT(e.message(), Catch::Contains("give csv.decimal = \",\""));
+  CHECK_THROWS_AS(
+      [] {
+        CsvReadOptions bad_option;
+        bad_option.decimal_separator = ';';
+        std::istringstream s("time\n0\n");
+        return read_csv(s, bad_option);
+      }(),
+      std::invalid_argument);
+}
+
+TEST_CASE("csv: text columns are read as text - skipped with a note", "[io][csv]") {
+  const std::string text =
+      "time_s,IRIG,EVENT,beta_deg\n"
+      "0,212:13:31:52.350,,1\n"
+      "0.1,212:13:31:52.450,EVT1,2\n"
+      "0.2,212:13:31:52.550,,3\n";
+  const auto table = parse(text);
+  const auto& irig = table.columns[1];
+  const auto& event = table.columns[2];
+  CHECK(irig.text);
+  CHECK(irig.text_count == 3);
+  CHECK(irig.first_text_line == 2);
+  CHECK(irig.first_text_column == 3);
+  CHECK(irig.first_text == "212:13:31:52.350");
+  CHECK(event.text);  // the first non-missing field decides
+  CHECK(event.text_count == 1);
+  CHECK(event.first_text_line == 3);
+  CHECK(event.first_text_column == 22);
+  CHECK_FALSE(table.columns[3].holds_text());
+  std::istringstream in(text);
+  const Trace t = read_trace_csv(in);
+  CHECK(t.channels().size() == 1);
+  CHECK(t.values("beta") == std::vector<double>{1.0, 2.0, 3.0});
+  const auto& note = t.metadata().at("note.text_columns");
+  CHECK_THAT(note, Catch::Contains("'IRIG' ('212:13:31:52.350' at line 2, 3 text fields)"));
+  CHECK_THAT(note, Catch::Contains("'EVENT' ('EVT1' at line 3, 1 text field)"));
+  // Numbers with a text field further down: refused where the text is.
+  const auto mixed = parse_error("time_s,flag,beta_deg\n0,0,1\n0.1,EVT1,2\n");
+  CHECK(mixed.where().line == 3);
+  CHECK(mixed.where().column == 5);
+  CHECK(mixed.where().key == "flag");
+  CHECK(mixed.message() == "'EVT1' is not a number");
+  // Control characters are binary data in a text column too.
+  const auto binary = parse_error("time_s,EVENT\n0,EVT1\n1,EV\x01T\n");
+  CHECK(binary.where().line == 3);
+  CHECK(binary.where().column == 5);
+  CHECK_THAT(binary.message(), Catch::Contains("control character 0x01"));
+  // A unit row is still recognised beside a time column of stamps.
+  const auto units = parse("time,beta\n,deg\n212:13:31:52.350,1\n212:13:31:52.360,2\n");
+  CHECK(units.unit_row);
+  CHECK(units.time_format == CsvTimeFormat::irig);
 }

@@ -94,14 +94,26 @@ TEST_CASE("test plan: failures name line - column and key", "[test_plan]") {
        "test_plan.a.purpose", "unknown maneuver purpose"},
       {"unknown key",
        head + "kind = \"aileron-step\"\npurpose = \"small_roll\"\nmagnitude = 1\nduration_s = 5\n",
-       5, "test_plan.a.magnitude", "unknown key"},
+       5, "test_plan.a.magnitude", "unknown key 'magnitude' (known keys: id, kind, purpose, "},
       {"wrong type",
        head + "kind = \"aileron-step\"\npurpose = \"small_roll\"\nmagnitude_deg = "
               "\"1\"\nduration_s = 5\n",
-       5, "test_plan.a.magnitude_deg", "expected a number"},
+       5, "test_plan.a.magnitude_deg", "expected a number, got a string"},
+      {"NaN start",
+       head + "kind = \"aileron-step\"\npurpose = \"small_roll\"\nmagnitude_deg = 1\nstart_s = "
+              "nan\nduration_s = 5\n",
+       6, "test_plan.a.start_s", "expected a finite number, got nan"},
+      {"NaN hold",
+       head + "kind = \"aileron-step\"\npurpose = \"small_roll\"\nmagnitude_deg = 1\nhold_s = "
+              "nan\nduration_s = 5\n",
+       6, "test_plan.a.hold_s", "expected a number or inf, got nan"},
+      {"infinite duration",
+       head + "kind = \"aileron-step\"\npurpose = \"small_roll\"\nmagnitude_deg = 1\nduration_s = "
+              "inf\n",
+       6, "test_plan.a.duration_s", "expected a finite number, got inf"},
       {"missing duration",
        head + "kind = \"aileron-step\"\npurpose = \"small_roll\"\nmagnitude_deg = 1\n", 1,
-       "test_plan.a.duration_s", "missing required key"},
+       "test_plan.a.duration_s", "missing required key 'duration_s'"},
       {"doublet without second hold",
        head + "kind = \"rudder-doublet\"\npurpose = \"dutch_roll\"\nmagnitude_deg = 5\nhold_s = "
               "1\nduration_s = 5\n",

@@ -1,11 +1,13 @@
 #include <catch2/catch.hpp>
 #include <cmath>
+#include <random>
 
 #include "fqcheck/measure/extrema.hpp"
 #include "support.hpp"
 
 using namespace fqcheck;
 using namespace fqcheck::measure;
+using fqcheck::measure::test::kPi;
 
 namespace {
 Signal sig(const Trace& t, const char* ch = "x") {
@@ -75,4 +77,48 @@ TEST_CASE("clipped - flat and short signals", "[extrema]") {
   CHECK(find_extrema(flat, 0.0, 0.0, 10.0).extrema.empty());
   CHECK(find_extrema(clip, 0.0, 5.0, 5.05).extrema.empty());
   CHECK(find_extrema(clip, std::nan(""), 0.0, 10.0).extrema.empty());
+}
+
+TEST_CASE("local least-squares extremum fit: vertex and its noise", "[extrema][noise]") {
+  // cos(w (t - t0)) sampled at 50 Hz, fitted over +- T/8 (a = w T/8 = pi/4): the continuous
+  // least-squares parabola of cos x on [-a, a] has its vertex at x = 0 with the value
+  // 1 - a^4/280 (projection of the x^4/24 term onto {1, x^2}).
+  const double w = 1.3, t0 = 4.321, period = 2.0 * kPi / w;
+  const double a = kPi / 4.0;
+  std::vector<double> t, v;
+  for (int i = 0; i <= 500; ++i) {
+    t.push_back(0.02 * i);
+    v.push_back(std::cos(w * (t.back() - t0)));
+  }
+  const Signal clean{"beta", "deg", Dimension::angle, t, v};
+  const auto f = fit_extremum_locally(clean, t0 + 0.3, period / 8.0, ExtremumKind::peak);
+  REQUIRE(f.ok);
+  CHECK(f.time_s == Approx(t0).margin(1e-6));
+  CHECK(f.value == Approx(1.0 - std::pow(a, 4) / 280.0).margin(2e-4));
+  CHECK(f.curvature == Approx(-w * w).epsilon(0.05));
+  CHECK_FALSE(fit_extremum_locally(clean, t0, period / 8.0, ExtremumKind::valley).ok);
+  // White noise of 0.02: the scatter of the fitted value and time over seeds matches
+  // sigma sqrt(value_variance_factor) and sigma sqrt(time_variance_factor) within 15 %.
+  const double sigma = 0.02;
+  double s_value = 0.0, s_time = 0.0, m_value = 0.0, m_time = 0.0;
+  const int seeds = 400;
+  std::vector<double> values, times;
+  for (int seed = 0; seed < seeds; ++seed) {
+    std::mt19937 rng(static_cast<unsigned>(seed));
+    std::normal_distribution<double> noise(0.0, sigma);
+    auto noisy = clean;
+    for (auto& x : noisy.values) x += noise(rng);
+    const auto g = fit_extremum_locally(noisy, t0 + 0.1, period / 8.0, ExtremumKind::peak);
+    REQUIRE(g.ok);
+    values.push_back(g.value);
+    times.push_back(g.time_s);
+  }
+  for (int k = 0; k < seeds; ++k) m_value += values[k] / seeds, m_time += times[k] / seeds;
+  for (int k = 0; k < seeds; ++k) {
+    s_value += (values[k] - m_value) * (values[k] - m_value) / (seeds - 1);
+    s_time += (times[k] - m_time) * (times[k] - m_time) / (seeds - 1);
+  }
+  CHECK(std::sqrt(s_value) == Approx(sigma * std::sqrt(f.value_variance_factor)).epsilon(0.15));
+  CHECK(std::sqrt(s_time) == Approx(sigma * std::sqrt(f.time_variance_factor)).epsilon(0.15));
+  CHECK(m_time == Approx(t0).margin(3.0 * std::sqrt(s_time / seeds) + 1e-4));
 }

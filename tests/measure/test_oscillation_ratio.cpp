@@ -189,3 +189,79 @@ TEST_CASE("no oscillation is a determinate 0 - a shallow minimum is kept", "[osc
   REQUIRE(msh.ok());
   CHECK(msh.value == Approx((pk.x1 - pk.x2) / (pk.x1 + pk.x2)).epsilon(1e-3));
 }
+
+TEST_CASE("pre-input value from the data before the input, not the lifted sample at t0",
+          "[oscillation_ratio]") {
+  // p = 0.2 deg/s of trim before the input at t0 = 6 s, a step response with a Dutch-roll
+  // wobble after it (zeta 0.1, three-peak form not needed: zeta given 0.3, two-peak form),
+  // and a bump of 0.3 deg/s over [t0 - 0.8, t0] standing for what a zero-phase filter puts
+  // before an input edge. Truth: x1, x2 from the analytic response about the trim 0.2.
+  const double t0 = 6.0, k = 4.0, tau = 0.5, b = 1.2, w = 1.6, sig = 0.16;
+  auto response = [&](double t) {
+    const double a = t - t0;
+    return a <= 0 ? 0.0 : k * (1 - std::exp(-a / tau)) + b * std::exp(-sig * a) * std::sin(w * a);
+  };
+  auto lifted = [&](double t) {
+    const double bump = (t > t0 - 0.8 && t <= t0) ? 0.3 * (1.0 - (t0 - t) / 0.8) : 0.0;
+    return 0.2 + response(t) + bump;
+  };
+  // analytic extrema of the response (dense grid, independent of find_extrema)
+  double x1 = NAN, x2 = NAN;
+  {
+    double prev = response(t0), prev2 = prev;
+    for (double t = t0 + 1e-4; t < t0 + 20.0; t += 1e-4) {
+      const double v = response(t);
+      if (std::isnan(x1) && prev > prev2 && prev > v)
+        x1 = prev;
+      else if (!std::isnan(x1) && std::isnan(x2) && prev < prev2 && prev < v)
+        x2 = prev;
+      prev2 = prev;
+      prev = v;
+    }
+  }
+  REQUIRE(std::isfinite(x2));
+  const double truth = (x1 - x2) / (x1 + x2);
+  auto tr = test::make_trace(0, 26, 50, {{"p", "deg/s", lifted}});
+  OscillationRatioOptions o;
+  o.input_start_s = t0;
+  o.damping_ratio = 0.3;
+  o.dutch_roll_period_s = 2 * test::kPi / w;
+  // the trace says it was low-passed at 1 Hz: the window ends 1 s before t0, the bump is out
+  const auto filtered =
+      tr.with_metadata("lowpass_cutoff_hz", "1").with_metadata("lowpass_channels", "beta,p");
+  const auto m = measure_roll_rate_oscillation_ratio(filtered, o);
+  INFO(m.reason);
+  REQUIRE(m.ok());
+  CHECK(m.value == Approx(truth).epsilon(0.002));
+  auto parameter = [](const Measurement& r, const std::string& prefix) {
+    for (const auto& nv : r.provenance.parameters) {
+      if (nv.first.rfind(prefix, 0) == 0) return nv.second;
+    }
+    return std::nan("");
+  };
+  CHECK(parameter(m, "pre_input_value_") == Approx(0.2).epsilon(1e-12));
+  CHECK(parameter(m, "pre_input_window_end_s") <= t0 - 1.0 + 1e-9);
+  CHECK(parameter(m, "pre_input_window_end_s") >= t0 - 1.0 - 0.02);
+  // not low-passed (no metadata): guard 0.5 s, the window [0.5, 5.5] s takes in the bump's
+  // first 0.3 s (a measurable shift), and with o.pre_input_guard_s = 0.8 it is exact again
+  const auto plain = measure_roll_rate_oscillation_ratio(tr, o);
+  REQUIRE(plain.ok());
+  CHECK(std::abs(plain.value - truth) > 1e-4);
+  o.pre_input_guard_s = 0.8;
+  CHECK(measure_roll_rate_oscillation_ratio(tr, o).value == Approx(truth).epsilon(0.002));
+  // the value at t0 (the old rule) reads the bump: 0.2 + 0.3 -> biased
+  o.pre_input_value_canonical_unit = 0.5;
+  CHECK(std::abs(measure_roll_rate_oscillation_ratio(tr, o).value - truth) > 0.01);
+  // no data before the input: the value at t0, as for a simulated trace
+  o.pre_input_value_canonical_unit.reset();
+  auto late = test::make_trace(t0, 26, 50, {{"p", "deg/s", lifted}});
+  const auto at_t0 = measure_roll_rate_oscillation_ratio(late, o);
+  REQUIRE(at_t0.ok());
+  CHECK(parameter(at_t0, "pre_input_value_") == Approx(0.5).epsilon(1e-9));
+  CHECK(std::isnan(parameter(at_t0, "pre_input_window_end_s")));
+  // a channel not in lowpass_channels keeps the plain guard
+  const auto other =
+      tr.with_metadata("lowpass_cutoff_hz", "1").with_metadata("lowpass_channels", "beta,phi");
+  o.pre_input_guard_s = 0.5;
+  CHECK(measure_roll_rate_oscillation_ratio(other, o).value == Approx(plain.value));
+}

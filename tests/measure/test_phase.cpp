@@ -157,3 +157,65 @@ TEST_CASE("psi_beta: a bow without a Dutch-roll oscillation is not observable", 
   INFO(m2.reason);
   CHECK(m2.ok());
 }
+
+TEST_CASE("a step taken off: the phase fit ends at the removal", "[phase]") {
+  // Linear superposition: the removal at T_r adds minus the step response delayed by T_r,
+  // x(t) - x(t - T_r) with x = a damped sinusoid of known phase on a ramp. The phases of
+  // the step are psi_b and lead; the fit must end at T_r (window_end_s), a fit to the end
+  // of the record reads the sum of both responses.
+  const double td = 5.0, w = 2 * kPi / td, sigma = 0.05;
+  for (double psib : {-40.0, -150.0, -260.0}) {
+    for (double lead : {60.0, 140.0}) {
+      for (double removal : {12.0, 16.0}) {
+        auto step = [&](double t, double amp, double phase_deg, double slope) {
+          if (t <= 0.0) return 0.0;
+          return amp * std::exp(-sigma * t) * std::cos(w * t + phase_deg * kPi / 180) + slope * t;
+        };
+        auto beta = [&](double t) {
+          return step(t, 0.4, psib, 0.03) - step(t - removal, 0.4, psib, 0.03);
+        };
+        auto p = [&](double t) {
+          return step(t, 1.0, psib + lead, -0.02) - step(t - removal, 1.0, psib + lead, -0.02);
+        };
+        auto tr = test::make_trace(0, 30, 50, {{"beta", "deg", beta}, {"p", "deg/s", p}});
+        PhaseOptions o;
+        o.roll_mode_time_constant_s = 0.5;
+        o.dutch_roll_period_s = td;
+        o.dutch_roll_decay_rate_1_s = sigma;
+        o.window_end_s = removal;
+        const auto m = measure_sideslip_phase(tr, o);
+        const auto a = measure_roll_rate_sideslip_phase(tr, o);
+        INFO("psi_b " << psib << " lead " << lead << " removal " << removal << " " << m.reason
+                      << " " << a.reason);
+        REQUIRE(m.ok());
+        REQUIRE(a.ok());
+        // the first peak of e^{-sigma t} cos(w t + psi) lies where tan(w t + psi) = -sigma/w:
+        // psi_beta (from the peak time) = psi + atan(sigma/w); both channels decay alike, so
+        // angle p/beta is the lead itself
+        const double psi_peak = psib + std::atan(sigma / w) * 180 / kPi;
+        CHECK(std::abs(angdiff(m.value, psi_peak)) < 1.0);
+        CHECK(std::abs(angdiff(a.value, lead)) < 1.0);
+        CHECK(m.provenance.window_end_s == Approx(removal));
+        // the fit past the removal sees the removal's own response too
+        o.window_end_s.reset();
+        const auto m_all = measure_sideslip_phase(tr, o);
+        const auto a_all = measure_roll_rate_sideslip_phase(tr, o);
+        const bool psi_off = !m_all.ok() || std::abs(angdiff(m_all.value, psi_peak)) > 1.0;
+        const bool angle_off = !a_all.ok() || std::abs(angdiff(a_all.value, lead)) > 1.0;
+        CHECK((psi_off || angle_off));
+      }
+    }
+  }
+  // A window that ends before the search starts: indeterminate, saying so.
+  auto tr =
+      test::make_trace(0, 30, 50, {{"beta", "deg", [&](double t) { return std::sin(w * t); }}});
+  PhaseOptions o;
+  o.roll_mode_time_constant_s = 2.0;
+  o.dutch_roll_period_s = td;
+  o.window_end_s = 1.5;
+  const auto m = measure_sideslip_phase(tr, o);
+  CHECK(reason_code(m.reason) == reason::window_outside_record);
+  CHECK(m.reason.find("input removal") != std::string::npos);
+  o.window_end_s = std::nan("");
+  CHECK(reason_code(measure_sideslip_phase(tr, o).reason) == reason::invalid_option);
+}

@@ -193,8 +193,14 @@ struct Applicability {
 //   modes         the modes of the linear model (eigenvalues: zeta_d, omega_nd, tau_R, T_2,
 //                 zeta_RS omega_RS), as 8785C defines its modal requirements; where no model
 //                 exists (recorded data) the time-history reading is used and the verdict says so
-enum class GradingBasis { time_history, modes };
-std::string_view grading_basis_name(GradingBasis b);  // "time_history", "modes"
+//   equivalent_system  simulated data: as modes (the linear model's eigenvalues); recorded data:
+//                 the modes of the equivalent system fitted to the recorded maneuvers
+//                 (flighttest/equivalent_system.hpp) when the fit supports every metric the
+//                 requirement uses, else the time-history readings, and the verdict says so
+//                 (docs/grading-basis.md)
+enum class GradingBasis { time_history, modes, equivalent_system };
+// "time_history", "modes", "equivalent_system"
+std::string_view grading_basis_name(GradingBasis b);
 
 struct Requirement {
   std::string id;         // unique in the file, e.g. "8785C-3.3.1.1"

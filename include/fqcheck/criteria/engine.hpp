@@ -43,6 +43,16 @@
 //    on the nominal curve and notes values inside the reading band;
 //    indeterminate_within_band makes them indeterminate (the '#' shortcut then needs y
 //    below min - u_y or above max + u_y).
+//  * Uncertainty (measure/measurement.hpp): a reading with an uncertainty U (recorded data)
+//    is graded on value +- U. A check whose |margin| <= U (the interval straddles the limit)
+//    is "within uncertainty": the verdict is indeterminate with within_uncertainty = true and
+//    the reason names the check, never a clean pass or fail; a deciding check that fails by
+//    more than U still fails. U of a ratio to k scales with the value (k's own uncertainty
+//    is not included); zeta_d omega_nd's U combines those of zeta_d and omega_nd
+//    (sqrt((omega U_zeta)^2 + (zeta U_omega)^2)); a governing zeta_d derived from
+//    zeta_d omega_nd / omega_nd adds that limit's own U from omega_nd. Level achieved: a
+//    Level within uncertainty leaves it unknown (null), the notes say which Levels are met
+//    and which are within uncertainty. Readings without U grade as before.
 //  * Margins are signed, positive = passes by that much, in the graded value's unit
 //    (for the '#' shortcut: the margin to the curve minimum / maximum, a bound).
 #include <limits>
@@ -116,6 +126,10 @@ struct Check {
   double margin = 0.0;
   bool passed = false;
   bool decides = true;  // false: reported for information, not part of the verdict
+  // Expanded uncertainty of value - limit (the reading's, plus the limit's when it is
+  // derived from another reading); NaN = none. within_uncertainty: |margin| <= uncertainty.
+  double uncertainty = std::numeric_limits<double>::quiet_NaN();
+  bool within_uncertainty = false;
 };
 
 struct Verdict {
@@ -141,6 +155,10 @@ struct Verdict {
   std::vector<measure::Measurement> measurements;  // every measurement used (provenance)
   std::vector<std::string> notes;
   std::string reason;  // why indeterminate / not_applicable
+  // Expanded uncertainty of the graded value (primary check), NaN = none; within_uncertainty:
+  // status indeterminate because a deciding check's interval straddles its limit.
+  double uncertainty = std::numeric_limits<double>::quiet_NaN();
+  bool within_uncertainty = false;
   // What the verdict rests on: "time_history" (the maneuver readings) or "modes" (the linear
   // model's eigenvalues); "time_history (modes unavailable)" when a modal requirement had
   // no model (recorded data).

@@ -9,8 +9,8 @@
 // or (periodic) not continuous across the period, references to unknown curves, overlapping
 // curve or roll-performance rows, a divided metric without a roll-performance table, etc.
 // Every error is an fqcheck::InputError naming file:line:column and the dotted key
-// (e.g. "criteria/mil-f-8785c.toml:212:5: requirement[4].limits[1].value: expected a
-// number, got a string").
+// with array elements named by their ids (e.g. "criteria/mil-f-8785c.toml:212:5:
+// requirement."8785C-3.3.2.2".limits[1].value: expected a number, got a string").
 #include <filesystem>
 #include <string>
 #include <string_view>

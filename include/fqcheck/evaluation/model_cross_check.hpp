@@ -32,6 +32,22 @@
 // Readings without a modal counterpart (p_osc/p_av, phi_osc/phi_av, Delta beta, k, P2/P1,
 // times to steady state, deflections) get no cross-check: they are time-history quantities
 // by definition (docs/measurements.md).
+//
+// Recorded data (cross_check_readings_against_fit): the counterpart is the equivalent system
+// fitted to the recorded maneuver (flighttest/equivalent_system.hpp) instead of the linear
+// model, through exactly the checks above (its modal analysis, its eigenvalues in the modal
+// components of the recorded response), with three differences:
+//   * the counterpart is labelled (CrossCheck::counterpart = "equivalent system fitted to
+//     <maneuver>") and carries its 1-sigma bound (the larger of the fit's white and
+//     coloured-residual Cramer-Rao bounds, propagated below) and the fit's validity;
+//   * agreement is within the stated tolerance OR within 2 sigma of the fitted value
+//     (a disagreement must exceed both): zeta_d, omega_nd and tau_R use their own bounds;
+//     sigma(zeta omega) = sqrt((omega s_zeta)^2 + (zeta s_omega)^2) and
+//     sigma(T_d)/T_d = sqrt((s_omega/omega)^2 + (zeta^2/(1-zeta^2) s_zeta/zeta)^2) (first
+//     order, zeta and omega taken as uncorrelated); spiral times T = ln 2/|lambda_S|,
+//     sigma(T) = T s_lambda/|lambda_S|; phases: the 15 deg alone;
+//   * a mode the fit does not support (fit_support below) gives not_comparable with the
+//     reason: an invalid fit never raises a disagreement.
 #include <complex>
 #include <optional>
 #include <string>
@@ -41,6 +57,7 @@
 #include "fqcheck/core/maneuver.hpp"
 #include "fqcheck/core/trace.hpp"
 #include "fqcheck/evaluation/trace_metrics.hpp"
+#include "fqcheck/flighttest/equivalent_system.hpp"
 #include "fqcheck/measure/measurement.hpp"
 #include "fqcheck/modal/modal_analysis.hpp"
 #include "fqcheck/sim/simulate.hpp"
@@ -63,7 +80,22 @@ struct CrossCheck {
   CrossCheckOutcome outcome = CrossCheckOutcome::not_comparable;
   std::string modes_seen;  // "dutch_roll zeta 0.29 (100 %), coupled_oscillatory zeta 0.62 (41 %)"
   std::string note;
+  // What the reading is compared with: "linear model" (simulated responses), or "equivalent
+  // system fitted to <maneuver>" (recorded data, cross_check_readings_against_fit).
+  std::string counterpart = "linear model";
+  // 1-sigma bound of the counterpart value (fitted systems; see the header comment); NaN for
+  // the linear model, whose modes are exact.
+  double counterpart_standard_error = std::numeric_limits<double>::quiet_NaN();
+  // Fitted systems: "valid" (no flag at all), "supports the <mode> (flags of the whole fit:
+  // <codes>)" (e.g. a rudder-only window: the Dutch roll is supported, the roll mode not), or
+  // "not valid for the <mode>: <reasons>"; "no fit" when none was made; empty for the linear
+  // model.
+  std::string counterpart_validity;
 };
+
+// The id verdicts graded on a fitted equivalent system carry as maneuver_id /
+// governing_maneuver_id (basis = equivalent_system on recorded data).
+inline constexpr std::string_view kEquivalentSystemManeuverId = "equivalent_system";
 
 struct ModalComponent {
   std::size_t mode = 0;    // index into ModalAnalysis::modes
@@ -101,5 +133,30 @@ std::vector<CrossCheck> cross_check_readings(const Trace& trace, const ManeuverS
                                              const std::vector<ClippedInterval>& clipped,
                                              const std::vector<measure::Measurement>& readings,
                                              const modal::ModalAnalysis& modes);
+
+// Which modes of a fitted equivalent system are supported by its record. A mode is supported
+// when the fit converged, no flag discredits the whole fit (poor_fit, ill_conditioned,
+// not_converged) and the mode's estimates are identifiable (the Dutch roll: zeta_d and
+// omega_nd; the roll mode: tau_R; the spiral: lambda_S); `*_reason` says why not.
+struct FitSupport {
+  bool dutch_roll = false, roll = false, spiral = false;
+  std::string dutch_roll_reason, roll_reason, spiral_reason;
+};
+FitSupport fit_support(const flighttest::EquivalentSystemSummary& fit);
+
+// The modal analysis of the fitted 4-state model (modal::analyze_modes), with the Dutch roll,
+// roll and spiral labelled as the fit labels them (equivalent_system.hpp "Modes"); empty when
+// the fit has no finite model.
+modal::ModalAnalysis fitted_modal_analysis(const flighttest::EquivalentSystemSummary& fit);
+
+// The mode a cross-checked metric rests on: "dutch_roll", "roll", "spiral", or "" (none).
+std::string_view cross_check_mode(std::string_view metric);
+
+// The cross-checks of one recorded maneuver's readings against a fitted equivalent system
+// (see the header comment); `fitted_maneuver_id` names the maneuver the system was fitted to.
+std::vector<CrossCheck> cross_check_readings_against_fit(
+    const Trace& trace, const ManeuverSpec& spec, const ManeuverTiming& timing,
+    const std::vector<measure::Measurement>& readings,
+    const flighttest::EquivalentSystemSummary& fit, std::string_view fitted_maneuver_id);
 
 }  // namespace fqcheck::evaluation

@@ -40,14 +40,47 @@
 // 5. Low-pass (lowpass_zero_phase): 2nd-order Butterworth (bilinear transform, pre-warped),
 //    run forward then backward (zero phase, magnitude |H|^2 = 1/(1 + (f/fc)^4), i.e. -6 dB at
 //    fc), with odd reflection padding of 3/(fc dt) samples and steady-state initial
-//    conditions to suppress edge transients. Default fc = 5 x the Dutch-roll frequency
-//    f_d = omega_d / 2 pi (given, or estimated as the periodogram peak of detrended sideslip,
-//    or yaw rate, between 0.05 and 1.5 Hz); the attenuation at f_d is then 0.16 % and the
-//    phase zero. Without a usable estimate fc = 2 Hz. Not applied when fc >= 0.4 x Nyquist
-//    (too little bandwidth to filter: noted). Applied to the response channels (beta, p, r,
-//    phi, psi, ay); control channels are not low-passed (their edges define the time
+//    conditions to suppress edge transients. Applied to the response channels (beta, p, r,
+//    phi, psi, ay) only; control channels are not low-passed (their edges define the time
 //    origin). NaN-separated runs are filtered separately; runs shorter than the padding are
 //    left as they are (noted).
+//    Cut-off: fc = cutoff_to_mode_ratio (M = 10) x the frequency of the fastest mode a
+//    reading needs, f_fast = max(f_R, f_n), f_R = 1/(2 pi tau_R) the roll-mode corner,
+//    f_n = omega_n / 2 pi the Dutch roll's:
+//    * Error bound (derived from the response): the forward-backward filter is
+//      H(s) = 1/(1 + (s/omega_c)^4) (the analogue prototype |H(j w)|^2 with j w -> s; the
+//      bilinear design attenuates less below fc, tan(pi f dt)/tan(pi fc dt) <= f/fc). A mode
+//      e^{s t} comes out as H(s) e^{s t}: the same mode, its complex amplitude changed by
+//      |H(s) - 1| <= r^4 / (1 - r^4), r = |s|/omega_c = 1/M: 1e-4 in amplitude and 1e-4 rad
+//      in phase at M = 10; the group delay is zero (zero phase). A first-order roll response
+//      keeps its tau_R exactly (only its amplitude scales), a damped sinusoid its zeta and
+//      omega_n.
+//    * What limits M is the corner an input edge puts into the response (a slope change
+//      Delta at the input): the filter rounds it by 0.35 Delta / omega_c at the edge,
+//      decaying as e^{-omega_c |t| / sqrt 2}. For an ideal step or pulse into a first-order
+//      roll response this moves tau_R (63.2 % rise from p at the input; 36.8 % decay from the
+//      peak after the removal) by about +0.35/M (M >= 5): +3.5 % at 10 (+7 % at 5, +15 % at 3;
+//      measured, tests/evaluation/test_conditioned_readings.cpp). M = 10 keeps it inside the 5 %
+//      the readings are asked for; real inputs, ramped over 0.1-0.3 s, have rounder corners.
+//    * tau_R: given, else estimated (estimate_roll_mode_time_constant_s: equation-error least
+//      squares of the roll equation p-dot = L_p p + L_beta beta + L_r r + L_a delta_a +
+//      L_dr delta_r + c in integral form, p(t) - p(t0) = L_p int p + ... + c t + d, over the
+//      whole record; tau_R = -1/L_p, the roll-mode approximation; M also absorbs its error:
+//      at 30 % the bound above is still 3e-4). Without an estimate,
+//      fallback_roll_mode_time_constant_s (0.2 s: a fast roll mode) is assumed (noted).
+//    * omega_n: the Dutch-roll frequency given, else estimated as the periodogram peak of
+//      differenced sideslip, or yaw rate (estimate_oscillation_frequency_rad_s, works on a
+//      20-s record); omega_n ~ omega_d is used (the difference, (1 - zeta^2)^-1/2, is inside
+//      the margin for zeta < 0.5).
+//    No filter on a channel whose noise does not call for one: sigma = the white-noise
+//    estimate 1.4826 median|d4 x| / sqrt 70 (d4 = fourth difference; a smooth signal
+//    contributes (omega dt)^4 of its amplitude), amplitude A = half the range between the
+//    0.5 % and 99.5 % quantiles; filtered only when sigma > noise_to_signal_threshold
+//    (1e-3) x A. Not applied when fc >= 0.4 x Nyquist (too little bandwidth: noted). The
+//    report records fc, the modes and their sources, the reason (which mode set fc), and per
+//    channel sigma, A, the decision and why. The conditioned trace's metadata carries
+//    "lowpass_cutoff_hz" and "lowpass_channels" (comma-separated), so that a measurement can
+//    tell that a trace was low-passed (measure/oscillation_ratio.hpp: pre-input value).
 #include <limits>
 #include <optional>
 #include <string>
@@ -136,13 +169,27 @@ std::optional<QuietWindow> initial_quiet_window(const Trace& trace, double thres
 // Returns false (values untouched) when cutoff_hz >= 0.4 x Nyquist or the inputs are invalid.
 bool lowpass_zero_phase(std::vector<double>& values, double dt_s, double cutoff_hz);
 
-// Periodogram peak (600 frequencies in [f_min, f_max] Hz, parabolic refinement) of the first
-// differences of the signal block-averaged to <= 5 Hz (differencing whitens steps and ramps
-// so that the oscillation stands out), in rad/s; nullopt when the signal is flat, shorter than
-// 2 / f_min seconds, f_max is above the decimated Nyquist, or the peak lies on the band edge.
+// Periodogram peak (600 frequencies in [max(f_min, 1.5 / T), f_max] Hz, parabolic
+// refinement) of the first differences of the signal block-averaged to <= 5 Hz (differencing
+// whitens steps and ramps so that the oscillation stands out), in rad/s; T = the record
+// length. Needs 1.5 cycles of the peak frequency in the record (a 20-s record: down to
+// 0.075 Hz, 0.47 rad/s); nullopt when the signal is flat, shorter than 1.5 / f_max, f_max
+// is above the decimated Nyquist, or the peak lies on the band edge.
 std::optional<double> estimate_oscillation_frequency_rad_s(const std::vector<double>& values,
                                                            double dt_s, double f_min_hz = 0.05,
                                                            double f_max_hz = 1.5);
+
+// White-noise standard deviation of a uniformly sampled signal from its fourth differences
+// (see 5 above): 1.4826 median |d4| / sqrt(70); NaN with fewer than 5 finite runs of 5.
+double estimate_noise_sigma(const std::vector<double>& values);
+
+// Roll-mode time constant tau_R = -1/L_p (s) from the roll equation fitted by equation-error
+// least squares in integral form (see 5 above; trapezoidal integrals, which carry little of
+// the sensors' noise, so that the regressors' noise does not bias L_p); regressors p and
+// whichever of beta, r, delta_a, delta_r (canonical units) the trace has, over its longest
+// run of finite samples. nullopt when p is missing, the fit is singular, L_p >= 0, or the
+// standard error of L_p exceeds 25 % of |L_p| (not enough roll excitation).
+std::optional<double> estimate_roll_mode_time_constant_s(const Trace& trace);
 
 struct ConditioningOptions {
   double gap_factor = 3.0;
@@ -157,13 +204,25 @@ struct ConditioningOptions {
   std::vector<std::string> trim_channels = default_trim_channels();
   bool lowpass = true;
   std::optional<double> dutch_roll_frequency_rad_s;  // given; else estimated
-  double cutoff_to_dutch_roll_ratio = 5.0;
-  double fallback_cutoff_hz = 2.0;
+  std::optional<double> roll_mode_time_constant_s;   // given; else estimated
+  double fallback_roll_mode_time_constant_s = 0.2;   // no estimate: a fast roll mode
+  double cutoff_to_mode_ratio = 10.0;                // M: fc = M x the fastest mode's frequency
+  double noise_to_signal_threshold = 1e-3;           // filter a channel when sigma > this x A
   std::vector<std::string> lowpass_channels = {"beta", "p", "r", "phi", "psi", "ay"};
   // Resampling budget: the largest resampled grid (samples per channel) condition_trace
   // builds; beyond it the trace is refused with an InputError (see 2 above). Must be finite
   // and >= 2 (std::invalid_argument otherwise).
   double max_samples = kDefaultMaxResampledSamples;
+};
+
+// The low-pass decision for one response channel (see 5 above).
+struct ChannelNoise {
+  std::string channel;
+  std::string unit;
+  double noise_sigma = std::numeric_limits<double>::quiet_NaN();  // in the channel's unit
+  double amplitude = std::numeric_limits<double>::quiet_NaN();    // half the 0.5-99.5 % range
+  bool filtered = false;
+  std::string reason;
 };
 
 struct ConditioningReport {
@@ -179,6 +238,10 @@ struct ConditioningReport {
   double filter_cutoff_hz = std::numeric_limits<double>::quiet_NaN();
   double dutch_roll_frequency_rad_s = std::numeric_limits<double>::quiet_NaN();
   std::string dutch_roll_frequency_source;  // "given", "estimated from beta", "none"
+  double roll_mode_time_constant_s = std::numeric_limits<double>::quiet_NaN();
+  std::string roll_mode_source;  // "given", "estimated (roll equation)", "assumed (fallback)"
+  std::string cutoff_reason;     // which mode set fc, and the margin
+  std::vector<ChannelNoise> channel_noise;  // every low-pass channel present
   std::string filter;                       // description
   std::vector<std::string> filtered_channels;
   std::vector<std::string> notes;

@@ -1,8 +1,13 @@
 #pragma once
 // Case files (TOML, docs/case-format.md): an aircraft, its flight conditions with their
 // stability derivatives and named parameters, and its configurations (augmentation block
-// diagrams). Parsed once into typed structs; every error is an InputError naming
-// file:line:column and the key.
+// diagrams). Parsed once into typed structs by the shared strict reader
+// (io/internal/toml_reader.hpp); every error is an InputError naming file:line:column and the
+// TOML key path, elements of arrays of tables by id ("condition.cruise.derivatives.C_n_beta",
+// "configuration.yd.block.washout.poles[0]"; "condition[0].id" while the id is in question,
+// "waiver[0]" / "published[0]" for entries without an id), in the wording every fqcheck TOML
+// reader uses ("unknown key 'x' (known keys: ...)", "missing required key 'x'", "expected a
+// number, got a string", "expected a finite number, got nan").
 //
 // Derivatives may be given
 //   form = "non_dimensional"  unit = "per_deg" | "per_rad", stability axes, with [mass]

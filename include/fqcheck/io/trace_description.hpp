@@ -3,7 +3,8 @@
 // channels (docs/trace-format.md has the full format and a complete example).
 //
 //   file = "flight_042.csv"         # optional, relative to the description
-//   [time]     column = "TIME", unit = "ms", scale = 1.0
+//   [time]     column = "TIME", unit = "ms", scale = 1.0, format = "auto"
+//   [csv]      decimal = ","             # decimal comma (needs a ';' or TAB delimiter)
 //   [conventions] aileron = "standard", rudder = "thesis"
 //   [channels.beta] column = "BETA_VANE", unit = "rad", scale = 1.0, offset = 0.0, sign = -1
 //   [[segments]] kind = "rudder-doublet", start_s = 10.0, end_s = 50.0, magnitude_deg = 5.0
@@ -28,7 +29,25 @@
 // column absent from the CSV is an error unless `optional = true`. Unmapped CSV columns are
 // dropped, except with `keep_unmapped = true` (default description: kept as they are).
 // Every error is an InputError naming the description file, line, column and dotted key
-// (or the CSV file and column for data errors).
+// (or the CSV file and column for data errors), worded as every TOML reader of fqcheck words it
+// (io/internal/toml_reader.hpp: "unknown key 'colour' (known keys: ...)", "missing required
+// key 'column'", "expected a number, got a string"); an unknown channel is an unknown key of
+// [channels]; [[segments]] elements are named by their id ("segments.roll1.start_s", else
+// "segments[0].kind").
+//
+// Time: the column is found by name or header text, in any case (time, Time, TIME; the default
+// "time" also matches "t"). time.format (csv.hpp, CsvTimeFormat): "auto" (default: numbers,
+// IRIG "ddd:hh:mm:ss.sss" or ISO 8601 stamps, decided by the first row), "number", "irig",
+// "iso8601"; stamps become seconds from the first sample, and then `unit` and `scale` do not
+// apply (an error when given).
+//
+// Text columns (csv.hpp): a column that holds text is never a channel. Mapped, it is an error
+// at its first text field; unmapped, it is skipped and named in the note "note.text_columns"
+// of the Trace's metadata (time stamps are described in "note.time_base"); `fqcheck analyze`
+// prints these notes.
+//
+// A result with no canonical channel (no column of the file maps to one) is an error at the
+// CSV header: nothing of the file could be measured.
 #include <filesystem>
 #include <limits>
 #include <map>
@@ -63,6 +82,7 @@ struct TimeMapping {
   std::string column = "time";
   std::optional<std::string> unit;  // else the CSV header's, else s
   double scale = 1.0;               // > 0
+  CsvTimeFormat format = CsvTimeFormat::automatic;
   SourceLocation where;
 };
 
@@ -79,6 +99,7 @@ struct TraceDescription {
   std::string source;                              // description file, for messages
   std::optional<std::filesystem::path> data_file;  // resolved against the description's folder
   TimeMapping time;
+  char decimal_separator = '.';  // [csv] decimal: '.' or ','
   SignConvention aileron_convention = SignConvention::thesis;
   SignConvention rudder_convention = SignConvention::thesis;
   std::vector<ChannelMapping> channels;

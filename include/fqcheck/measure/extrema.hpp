@@ -80,6 +80,31 @@ const char* extremum_kind_name(ExtremumKind k);  // "peak" / "valley"
 // (sample differences), which is conservative for jittered clocks.
 double noise_level(const Signal& s, double from_s, double to_s);
 
+// Local least-squares location of one extremum (noisy data): the parabola
+// v = a + b x + c x^2, x = t - t_c, fitted to every raw sample with |t - t_c| <= half_width_s
+// (and inside [min_time_s, max_time_s]), then re-centred on its vertex t_c = t_c - b/(2c)
+// and fitted again, until the centre moves less than half a sample interval (at most 6
+// fits), so that the window is placed alike around every extremum (no dependence on which
+// noisy sample happens to be largest). Value = a, time = t_c at the last fit. The variance
+// factors are those of white noise of unit variance: var(value) = sigma^2 value_variance_factor
+// ([(X'X)^-1]_00), var(time) = sigma^2 time_variance_factor ([(X'X)^-1]_11 / (4 c^2)), to be
+// scaled by the channel's noise (noise.hpp). ok = false when fewer than 5 samples are in the
+// window, the curvature has the wrong sign for `kind`, or the vertex leaves the window.
+struct LocalExtremumFit {
+  bool ok = false;
+  double time_s = std::numeric_limits<double>::quiet_NaN();
+  double value = std::numeric_limits<double>::quiet_NaN();
+  double curvature = std::numeric_limits<double>::quiet_NaN();  // 2c, unit/s^2
+  double value_variance_factor = std::numeric_limits<double>::quiet_NaN();
+  double time_variance_factor = std::numeric_limits<double>::quiet_NaN();  // s^2 / unit^2
+  std::size_t samples = 0;
+  int fits = 0;
+};
+LocalExtremumFit fit_extremum_locally(const Signal& s, double time_guess_s, double half_width_s,
+                                      ExtremumKind kind,
+                                      double min_time_s = -std::numeric_limits<double>::infinity(),
+                                      double max_time_s = std::numeric_limits<double>::infinity());
+
 // Number of consecutive samples with exactly the value of sample `index` (through it).
 std::size_t flat_run_length(const Signal& s, std::size_t index);
 

@@ -7,6 +7,14 @@
 // It yields status = indeterminate with a named reason; value is then NaN.
 // A measured value may be infinite where the definition makes it so (e.g. the time to double
 // of a convergent spiral is +inf); such values say why in provenance.notes.
+//
+// Uncertainty. `uncertainty` is the expanded uncertainty U of `value`, in `unit`: the
+// reading is stated as value +- U, the interval meant to hold the true value with about
+// 95 % confidence (U = coverage factor x standard uncertainty; the factor, 2 or Student's
+// t for the degrees of freedom of a fit, is the provenance parameter "coverage_factor").
+// NaN = not estimated: noise-free (simulated) readings and measurements without a noise
+// model; graders then compare the value alone. An indeterminate measurement has NaN.
+#include <cmath>
 #include <limits>
 #include <string>
 #include <utility>
@@ -52,8 +60,10 @@ struct Measurement {
   std::string unit;    // "1", "rad/s", "s", "deg", "%", ...
   std::string reason;  // why indeterminate; empty when measured
   Provenance provenance;
+  double uncertainty = std::numeric_limits<double>::quiet_NaN();  // expanded, see above
 
   bool ok() const noexcept { return status == Status::measured; }
+  bool has_uncertainty() const noexcept { return ok() && std::isfinite(uncertainty); }
 
   static Measurement measured(std::string metric, double value, std::string unit,
                               Provenance provenance);

@@ -4,7 +4,7 @@
 //     zeta >  0.2:  (x1 - x2) / (x1 + x2)
 //     zeta <= 0.2:  (x1 + x3 - 2 x2) / (x1 + x3 + 2 x2)
 // x1, x2, x3 = the first peak after the input, the following minimum and the following
-// peak of u = (x - x(input start)) * direction (changes from the pre-input value, i.e.
+// peak of u = (x - x_pre) * direction (changes from the pre-input value, i.e.
 // "absolute" roll rates when the airplane starts from p = 0; open point 1), found by
 // find_extrema: x1 by the ripple rule (the published Cruise 2 dip at 2.8 s is ignored),
 // x2 and x3 after it with a hysteresis tied to the trace's own noise,
@@ -13,6 +13,16 @@
 // oscillation (MC-135 Cruise 2 SAS: P2 4.029, then 4.054 deg/s) is kept; single-sample
 // glitches (a spike whose second difference opposes both neighbours' and exceeds 10 sigma)
 // are replaced by their neighbours' mean first, so that a one-sample glitch is no reversal.
+// Pre-input value x_pre (given, or from the data before the input): the mean of x over the
+// samples in [t0 - g - pre_input_window_s, t0 - g], g = pre_input_guard_s (0.5 s: the
+// control leaves trim before its 50 % time origin t0), raised to 1 / fc when the trace says
+// (metadata "lowpass_cutoff_hz" and "lowpass_channels", written by
+// flighttest::condition_trace) that this channel was low-passed at fc: a zero-phase filter
+// is not causal and lifts x before the input (by 0.35 slope / (2 pi fc) at t0 for a kink of
+// that slope, by < 0.5 % of that 1 / fc earlier). Needs >= 3 samples spanning
+// >= min_pre_input_window_s (0.25 s); otherwise x at t0 (interpolated; on an unfiltered
+// record of a trimmed airplane that is the trim value), with a note when the channel was
+// low-passed. Provenance: the value, its source and the window.
 // Formula choice (open point 7): by the caller's damping_ratio (e.g. the Dutch-roll zeta
 // measured on the doublet, or the eigenvalue one); exactly 0.2 takes the three-peak form.
 // Without it, zeta is measured from the trace's own oscillation, the ratio of successive
@@ -42,9 +52,12 @@ namespace fqcheck::measure {
 struct OscillationRatioOptions {
   std::string channel;  // default set by the functions below when empty
   double input_start_s = 0.0;
-  // x before the input (deg/s or deg); default: interpolated at input_start_s (which must
-  // then lie inside the record)
+  // x before the input (deg/s or deg); default: the mean over the data before the input
+  // (see above), else interpolated at input_start_s (which must then lie inside the record)
   std::optional<double> pre_input_value_canonical_unit;
+  double pre_input_guard_s = 0.5;
+  double pre_input_window_s = 5.0;
+  double min_pre_input_window_s = 0.25;
   std::optional<double> damping_ratio;  // selects the formula
   // T_d: the record needed to call a monotonic response "no oscillation" (see above)
   std::optional<double> dutch_roll_period_s;

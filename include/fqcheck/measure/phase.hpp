@@ -7,9 +7,13 @@
 //   angle p/beta = (t_beta - t_p) / T_d * 360 (deg), wrapped into [0, 360)
 //
 // Procedure (open points 8, 9):
-// * Search window W = [t0 + k tau_R, end], t0 = input_start_s (the time origin given by
+// * Search window W = [t0 + k tau_R, t_end], t0 = input_start_s (the time origin given by
 //   the caller: 8785C's half-amplitude instant of a non-ideal step, the middle of a pulse),
-//   k = roll_mode_time_constants_to_skip (1; 2 allowed). tau_R given, or measured by
+//   k = roll_mode_time_constants_to_skip (1; 2 allowed); t_end = window_end_s when given
+//   (the input removal of a step that is taken off: what follows is the response to the
+//   removal, not to the step, and a ramp line + sinusoid fitted across it reads the phase of
+//   neither), else the end of the record. Everything below (the tau_R and T_d estimates,
+//   the fits, the extrema) uses W only. tau_R given, or measured by
 //   measure_roll_mode_time_constant (rise form) with p_ss = the first roll-rate peak
 //   (approximation, noted); T_d given, or measured as the mean spacing of same-sign
 //   extrema of the ramp-removed trace in W (noted).
@@ -43,6 +47,9 @@ struct PhaseOptions {
   std::string sideslip_channel{channels::sideslip};
   std::string roll_rate_channel{channels::roll_rate};
   double input_start_s = 0.0;
+  // End of the search window (s, same time base): the input removal when the step is taken
+  // off; absent (or beyond the record) = the end of the record. Must be finite when given.
+  std::optional<double> window_end_s;
   std::optional<double> dutch_roll_period_s;
   std::optional<double> roll_mode_time_constant_s;
   // Decay rate sigma = zeta_d omega_nd (1/s) of the damped sinusoid fitted with the ramp
