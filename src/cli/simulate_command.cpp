@@ -1,6 +1,7 @@
 #include <fmt/format.h>
 
 #include <iostream>
+#include <limits>
 
 #include "fqcheck/cli/commands.hpp"
 #include "fqcheck/cli/outputs.hpp"
@@ -97,6 +98,27 @@ int run_simulate(const SimulateArgs& a) {
                      fmt::format("unknown integrator '{}' (odeint or exact)", a.integrator));
   }
   const auto r = simulate(sys, *m, o);
+  // A divergent configuration can overflow within the duration asked for: the user's to
+  // shorten, named (the CSV cannot carry the infinite samples).
+  double first_overflow_s = std::numeric_limits<double>::infinity();
+  std::string overflowing;
+  for (const auto& ch : r.trace.channels()) {
+    for (std::size_t i = 0; i < ch.values.size(); ++i) {
+      if (std::isfinite(ch.values[i])) continue;
+      if (r.trace.time()[i] < first_overflow_s) {
+        first_overflow_s = r.trace.time()[i];
+        overflowing = ch.name;
+      }
+      break;
+    }
+  }
+  if (!overflowing.empty()) {
+    throw InputError(
+        {"", 0, 0, "--duration"},
+        fmt::format("the response diverges: {} overflows at t = {:.4g} s of the {:.4g} s asked "
+                    "for; shorten --duration below {:.4g} s",
+                    overflowing, first_overflow_s, m->duration_s, first_overflow_s));
+  }
   // The provenance goes with the trace's own metadata, without copying the trace.
   report::TraceOutputOptions out;
   out.metadata = metadata;

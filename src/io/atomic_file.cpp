@@ -12,11 +12,16 @@
 #include <cstdio>
 #include <cstring>
 #include <iterator>
+#include <memory>
 #include <optional>
+#include <ostream>
 #include <stdexcept>
+#include <streambuf>
 #include <system_error>
 #include <utility>
 #include <vector>
+
+#include "fqcheck/core/error.hpp"
 
 namespace fqcheck {
 
@@ -103,28 +108,40 @@ std::string pid_text() {
   return fmt::format("{}", static_cast<long>(::getpid()));
 }
 
-// ---- Removing our own temporary file when the run is interrupted -----------------------
+// ---- Removing our own temporary files when the run is interrupted ----------------------
+// A few slots (a streamed CSV and its sidecar are pending together); the handler removes every
+// active one before the default action. Only async-signal-safe calls in the handler.
 
-char g_pending_tmp[PATH_MAX];
-volatile std::sig_atomic_t g_pending_active = 0;
+constexpr std::size_t kPendingSlots = 4;
+char g_pending_tmp[kPendingSlots][PATH_MAX];
+volatile std::sig_atomic_t g_pending_active[kPendingSlots] = {};
 constexpr int kCleanupSignals[] = {SIGINT, SIGTERM, SIGHUP};
 
 extern "C" void remove_pending_tmp_and_reraise(int sig) {
-  if (g_pending_active) ::unlink(g_pending_tmp);
-  g_pending_active = 0;
+  for (std::size_t k = 0; k < kPendingSlots; ++k) {
+    if (g_pending_active[k]) ::unlink(g_pending_tmp[k]);
+    g_pending_active[k] = 0;
+  }
   std::signal(sig, SIG_DFL);
   std::raise(sig);
 }
 
 // While alive, SIGINT/SIGTERM/SIGHUP remove the temporary file before the default action.
-// Signals that were ignored (nohup) stay ignored.
+// Signals that were ignored (nohup) stay ignored. Instances nest (last in, first out). With
+// every slot taken the file is still removed on every error path, only not on a signal.
 class PendingTemporary {
  public:
   explicit PendingTemporary(const fs::path& tmp) {
     const std::string s = tmp.string();
-    if (s.size() >= sizeof g_pending_tmp) return;
-    std::memcpy(g_pending_tmp, s.c_str(), s.size() + 1);
-    g_pending_active = 1;
+    if (s.size() >= PATH_MAX) return;
+    for (std::size_t k = 0; k < kPendingSlots; ++k) {
+      if (g_pending_active[k]) continue;
+      std::memcpy(g_pending_tmp[k], s.c_str(), s.size() + 1);
+      g_pending_active[k] = 1;
+      slot_ = k;
+      break;
+    }
+    if (slot_ == kPendingSlots) return;
     for (std::size_t i = 0; i < std::size(kCleanupSignals); ++i) {
       struct sigaction now {};
       if (::sigaction(kCleanupSignals[i], nullptr, &old_[i]) != 0) continue;
@@ -136,7 +153,8 @@ class PendingTemporary {
     }
   }
   ~PendingTemporary() {
-    g_pending_active = 0;
+    if (slot_ == kPendingSlots) return;
+    g_pending_active[slot_] = 0;
     for (std::size_t i = 0; i < std::size(kCleanupSignals); ++i) {
       if (saved_[i]) ::sigaction(kCleanupSignals[i], &old_[i], nullptr);
     }
@@ -145,15 +163,69 @@ class PendingTemporary {
   PendingTemporary& operator=(const PendingTemporary&) = delete;
 
  private:
+  std::size_t slot_ = kPendingSlots;
   struct sigaction old_[std::size(kCleanupSignals)]{};
   bool saved_[std::size(kCleanupSignals)] = {};
 };
 
+// ---- A stream buffer over a file descriptor (64 KiB; large writes go straight through) ---
+
+class FdBuffer : public std::streambuf {
+ public:
+  explicit FdBuffer(int fd) : fd_(fd), buffer_(std::size_t{1} << 16) {
+    setp(buffer_.data(), buffer_.data() + buffer_.size());
+  }
+  int error() const { return error_; }
+  std::uintmax_t bytes() const { return bytes_; }
+
+ protected:
+  int_type overflow(int_type ch) override {
+    if (!drain()) return traits_type::eof();
+    if (!traits_type::eq_int_type(ch, traits_type::eof())) {
+      *pptr() = traits_type::to_char_type(ch);
+      pbump(1);
+    }
+    return traits_type::not_eof(ch);
+  }
+  std::streamsize xsputn(const char* s, std::streamsize n) override {
+    if (static_cast<std::size_t>(n) < buffer_.size()) return std::streambuf::xsputn(s, n);
+    if (!drain() || !write_all(s, static_cast<std::size_t>(n))) return 0;
+    return n;
+  }
+  int sync() override { return drain() ? 0 : -1; }
+
+ private:
+  bool drain() {
+    const auto n = static_cast<std::size_t>(pptr() - pbase());
+    setp(buffer_.data(), buffer_.data() + buffer_.size());
+    return write_all(buffer_.data(), n);
+  }
+  bool write_all(const char* s, std::size_t n) {
+    if (error_) return false;
+    while (n > 0) {
+      const ::ssize_t w = ::write(fd_, s, n);
+      if (w < 0) {
+        if (errno == EINTR) continue;
+        error_ = errno;
+        return false;
+      }
+      s += w;
+      n -= static_cast<std::size_t>(w);
+      bytes_ += static_cast<std::uintmax_t>(w);
+    }
+    return true;
+  }
+
+  int fd_;
+  int error_ = 0;
+  std::uintmax_t bytes_ = 0;
+  std::vector<char> buffer_;
+};
+
 // ---- Low-level writing ------------------------------------------------------------------
 
-// Creates `path` (which must not exist; a final symlink is not followed), writes, fsyncs.
-// Throws std::runtime_error; the file is removed on failure.
-void write_new_file(const fs::path& path, std::string_view content) {
+// Creates `path` (which must not exist; a final symlink is not followed) for writing.
+int open_new_file(const fs::path& path) {
   int fd = ::open(path.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_NOFOLLOW | O_CLOEXEC, 0666);
   if (fd < 0 && errno == EEXIST) {
     // Our own name (PID reuse after a crash): that file is stale by construction.
@@ -161,25 +233,30 @@ void write_new_file(const fs::path& path, std::string_view content) {
     fd = ::open(path.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_NOFOLLOW | O_CLOEXEC, 0666);
   }
   if (fd < 0) {
-    throw std::runtime_error(
-        fmt::format("cannot write '{}': {}", path.string(), errno_text(errno)));
+    throw IoError(fmt::format("cannot write '{}': {}", path.string(), errno_text(errno)));
   }
-  int err = 0;
-  std::size_t done = 0;
-  while (done < content.size()) {
-    const ::ssize_t n = ::write(fd, content.data() + done, content.size() - done);
-    if (n < 0) {
-      if (errno == EINTR) continue;
-      err = errno;
-      break;
-    }
-    done += static_cast<std::size_t>(n);
-  }
+  return fd;
+}
+
+// Flushes `stream` (over `buffer` on `fd`), fsyncs and closes `fd`; 0 or the first errno.
+int finish_file(std::ostream& stream, const FdBuffer& buffer, int fd) {
+  stream.flush();
+  int err = buffer.error();
+  if (!err && !stream) err = EIO;
   if (!err && ::fsync(fd) != 0) err = errno;
   if (::close(fd) != 0 && !err) err = errno;
-  if (err) {
+  return err;
+}
+
+// Creates `path`, writes, fsyncs. Throws IoError; the file is removed on failure.
+void write_new_file(const fs::path& path, std::string_view content) {
+  const int fd = open_new_file(path);
+  FdBuffer buffer(fd);
+  std::ostream stream(&buffer);
+  stream.write(content.data(), static_cast<std::streamsize>(content.size()));
+  if (const int err = finish_file(stream, buffer, fd)) {
     ::unlink(path.c_str());
-    throw std::runtime_error(fmt::format("cannot write '{}': {}", path.string(), errno_text(err)));
+    throw IoError(fmt::format("cannot write '{}': {}", path.string(), errno_text(err)));
   }
 }
 
@@ -188,15 +265,14 @@ void write_new_file(const fs::path& path, std::string_view content) {
 void sync_directory(const fs::path& dir) {
   const int fd = ::open(dir.c_str(), O_RDONLY | O_DIRECTORY | O_CLOEXEC);
   if (fd < 0) {
-    throw std::runtime_error(
+    throw IoError(
         fmt::format("cannot open directory '{}' to sync it: {}", dir.string(), errno_text(errno)));
   }
   const int rc = ::fsync(fd);
   const int e = errno;
   ::close(fd);
   if (rc != 0 && e != EINVAL) {
-    throw std::runtime_error(
-        fmt::format("cannot sync directory '{}': {}", dir.string(), errno_text(e)));
+    throw IoError(fmt::format("cannot sync directory '{}': {}", dir.string(), errno_text(e)));
   }
 }
 
@@ -204,8 +280,7 @@ void create_parent(const fs::path& dir) {
   std::error_code ec;
   fs::create_directories(dir, ec);
   if (ec) {
-    throw std::runtime_error(
-        fmt::format("cannot create directory '{}': {}", dir.string(), ec.message()));
+    throw IoError(fmt::format("cannot create directory '{}': {}", dir.string(), ec.message()));
   }
 }
 
@@ -282,12 +357,11 @@ fs::path path_inside(const fs::path& base, const fs::path& relative) {
   std::error_code ec;
   fs::path rb = fs::weakly_canonical(b, ec);
   if (ec) {
-    throw std::runtime_error(fmt::format("cannot resolve '{}': {}", b.string(), ec.message()));
+    throw IoError(fmt::format("cannot resolve '{}': {}", b.string(), ec.message()));
   }
   const fs::path rp = fs::weakly_canonical(b / relative, ec);
   if (ec) {
-    throw std::runtime_error(
-        fmt::format("cannot resolve '{}': {}", (b / relative).string(), ec.message()));
+    throw IoError(fmt::format("cannot resolve '{}': {}", (b / relative).string(), ec.message()));
   }
   if (rb.filename().empty()) rb = rb.parent_path();
   auto bi = rb.begin();
@@ -364,30 +438,75 @@ void remove_stale_temporaries(const fs::path& dir) {
   }
 }
 
-void write_file_atomically(const fs::path& path, std::string_view content) {
-  const fs::path dir = parent_or_dot(path);
-  if (path.filename().empty() || path.filename() == "." || path.filename() == "..") {
-    throw std::runtime_error(fmt::format("cannot write '{}': not a file name", path.string()));
+struct AtomicFileStream::State {
+  explicit State(fs::path target_in)
+      : target(std::move(target_in)),
+        dir(parent_or_dot(target)),
+        tmp(dir / fmt::format(".{}.tmp.{}", target.filename().string(), pid_text())) {}
+  fs::path target, dir, tmp;
+  std::optional<PendingTemporary> guard;
+  int fd = -1;
+  std::optional<FdBuffer> buffer;
+  std::ostream stream{nullptr};
+  bool finished = false, published = false;
+};
+
+AtomicFileStream::AtomicFileStream(const fs::path& target) {
+  if (target.filename().empty() || target.filename() == "." || target.filename() == "..") {
+    throw IoError(fmt::format("cannot write '{}': not a file name", target.string()));
   }
-  create_parent(dir);
-  if (const auto kind = unreplaceable_kind(path); !kind.empty()) {
-    throw std::runtime_error(fmt::format("refusing to replace {} '{}'", kind, path.string()));
+  auto state = std::make_unique<State>(target);
+  create_parent(state->dir);
+  if (const auto kind = unreplaceable_kind(target); !kind.empty()) {
+    throw IoError(fmt::format("refusing to replace {} '{}'", kind, target.string()));
   }
-  remove_stale_temporaries(dir);
-  const fs::path tmp = dir / fmt::format(".{}.tmp.{}", path.filename().string(), pid_text());
-  PendingTemporary guard(tmp);
-  write_new_file(tmp, content);
+  remove_stale_temporaries(state->dir);
+  state->guard.emplace(state->tmp);
+  state->fd = open_new_file(state->tmp);
+  state->buffer.emplace(state->fd);
+  state->stream.rdbuf(&*state->buffer);
+  state_ = std::move(state);
+}
+
+AtomicFileStream::~AtomicFileStream() {
+  if (!state_) return;
+  if (state_->fd >= 0) ::close(state_->fd);
+  if (!state_->published) ::unlink(state_->tmp.c_str());
+}
+
+std::ostream& AtomicFileStream::stream() {
+  return state_->stream;
+}
+
+std::uintmax_t AtomicFileStream::finish() {
+  if (state_->finished) return state_->buffer->bytes();
+  const int err = finish_file(state_->stream, *state_->buffer, state_->fd);
+  state_->fd = -1;
+  state_->finished = true;
+  if (err) {
+    throw IoError(fmt::format("cannot write '{}': {}", state_->target.string(), errno_text(err)));
+  }
+  return state_->buffer->bytes();
+}
+
+void AtomicFileStream::publish() {
+  finish();
   // Checked again just before the rename, which would replace a link by the file.
-  if (const auto kind = unreplaceable_kind(path); !kind.empty()) {
-    ::unlink(tmp.c_str());
-    throw std::runtime_error(fmt::format("refusing to replace {} '{}'", kind, path.string()));
+  if (const auto kind = unreplaceable_kind(state_->target); !kind.empty()) {
+    throw IoError(fmt::format("refusing to replace {} '{}'", kind, state_->target.string()));
   }
-  if (::rename(tmp.c_str(), path.c_str()) != 0) {
-    const std::string why = errno_text(errno);
-    ::unlink(tmp.c_str());
-    throw std::runtime_error(fmt::format("cannot replace '{}': {}", path.string(), why));
+  if (::rename(state_->tmp.c_str(), state_->target.c_str()) != 0) {
+    throw IoError(
+        fmt::format("cannot replace '{}': {}", state_->target.string(), errno_text(errno)));
   }
-  sync_directory(dir);
+  state_->published = true;
+  sync_directory(state_->dir);
+}
+
+void write_file_atomically(const fs::path& path, std::string_view content) {
+  AtomicFileStream file(path);
+  file.stream().write(content.data(), static_cast<std::streamsize>(content.size()));
+  file.publish();
 }
 
 void publish_folder_atomically(const fs::path& dir_in,
@@ -405,16 +524,16 @@ void publish_folder_atomically(const fs::path& dir_in,
   const auto existing = fs::symlink_status(dir, ec).type();
   if (existing != fs::file_type::not_found && existing != fs::file_type::directory) {
     const auto kind = unreplaceable_kind(dir);
-    throw std::runtime_error(fmt::format("refusing to replace {} '{}' with a report folder",
-                                         kind.empty() ? "file" : kind, dir.string()));
+    throw IoError(fmt::format("refusing to replace {} '{}' with a report folder",
+                              kind.empty() ? "file" : kind, dir.string()));
   }
   remove_stale_temporaries(parent);
 
   const fs::path tmp = parent / fmt::format("{}{}-{}", kFolderTmpPrefix, name, pid_text());
   fs::remove_all(tmp, ec);  // our own name: stale from a reused PID
   if (!fs::create_directory(tmp, ec) || ec) {
-    throw std::runtime_error(fmt::format("cannot create directory '{}': {}", tmp.string(),
-                                         ec ? ec.message() : "it exists"));
+    throw IoError(fmt::format("cannot create directory '{}': {}", tmp.string(),
+                              ec ? ec.message() : "it exists"));
   }
   try {
     for (const auto& [file, text] : files) {
@@ -427,8 +546,7 @@ void publish_folder_atomically(const fs::path& dir_in,
     sync_directory(tmp);
     if (fs::symlink_status(dir, ec).type() == fs::file_type::not_found) {
       if (::rename(tmp.c_str(), dir.c_str()) != 0) {
-        throw std::runtime_error(
-            fmt::format("cannot create '{}': {}", dir.string(), errno_text(errno)));
+        throw IoError(fmt::format("cannot create '{}': {}", dir.string(), errno_text(errno)));
       }
     } else {
       int err = 0;
@@ -439,21 +557,19 @@ void publish_folder_atomically(const fs::path& dir_in,
         return;
       }
       if (err != EINVAL && err != ENOSYS && err != ENOTSUP && err != EOPNOTSUPP) {
-        throw std::runtime_error(
-            fmt::format("cannot replace '{}': {}", dir.string(), errno_text(err)));
+        throw IoError(fmt::format("cannot replace '{}': {}", dir.string(), errno_text(err)));
       }
       // Without an atomic exchange: old aside, new in, old removed. A crash between the two
       // renames leaves the old set at .fqcheck-old-NAME-PID, restored by the next run.
       const fs::path old = parent / fmt::format("{}{}-{}", kFolderOldPrefix, name, pid_text());
       fs::remove_all(old, ec);
       if (::rename(dir.c_str(), old.c_str()) != 0) {
-        throw std::runtime_error(
-            fmt::format("cannot move '{}' aside: {}", dir.string(), errno_text(errno)));
+        throw IoError(fmt::format("cannot move '{}' aside: {}", dir.string(), errno_text(errno)));
       }
       if (::rename(tmp.c_str(), dir.c_str()) != 0) {
         const std::string why = errno_text(errno);
         ::rename(old.c_str(), dir.c_str());
-        throw std::runtime_error(fmt::format("cannot replace '{}': {}", dir.string(), why));
+        throw IoError(fmt::format("cannot replace '{}': {}", dir.string(), why));
       }
       sync_directory(parent);
       fs::remove_all(old, ec);

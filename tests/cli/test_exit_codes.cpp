@@ -6,6 +6,7 @@
 
 #include <catch2/catch.hpp>
 #include <filesystem>
+#include <fstream>
 #include <new>
 #include <regex>
 #include <sstream>
@@ -103,6 +104,54 @@ TEST_CASE("out of memory is exit 3 with a clear message", "[cli][exit]") {
   CHECK_THAT(r.out, Catch::StartsWith("fqcheck: error: out of memory"));
   CHECK_THAT(r.out, !Catch::Contains("internal error"));
 #endif
+}
+
+TEST_CASE("an output the system refuses to write is exit 2 naming the path", "[cli][exit]") {
+  // /proc takes no new files, not even from root.
+  const auto r = run_fqcheck(
+      "analyze tests/data/traces/recorder_example.csv --describe "
+      "tests/data/traces/recorder_example.toml --quiet --json /proc/fqcheck-test.json");
+  INFO(r.out);
+  CHECK(r.status == 2);
+  CHECK_THAT(r.out, Catch::StartsWith("fqcheck: error: cannot write '/proc/"));
+  CHECK_THAT(r.out, !Catch::Contains("internal error"));
+}
+
+TEST_CASE("check and simulate outputs the system refuses are exit 2", "[cli][exit]") {
+  // io/atomic_file.cpp throws IoError for I/O failures, for single files, streamed CSVs and
+  // report folders alike.
+  const std::string check = "check tests/data/cases/example_dimensional.toml --quiet ";
+  const std::string sim =
+      "simulate cases/mc135.toml --condition cruise1 --config basic --maneuver aileron-step:1 ";
+  for (const std::string& args : {check + "--json /proc/fqcheck-test.json",
+                                  check + "--out /proc/sys", sim + "--csv /proc/fqcheck.csv"}) {
+    const auto r = run_fqcheck(args);
+    INFO(args << ": exit " << r.status << "\n" << r.out);
+    CHECK(r.status == 2);
+    CHECK_THAT(r.out, Catch::Contains("/proc/") && !Catch::Contains("internal error"));
+  }
+}
+
+TEST_CASE("simulating a diverging configuration past overflow is exit 2 naming --duration",
+          "[cli][exit]") {
+  // N_beta = -1000 per rad: a violently divergent directional mode, overflowing long before
+  // 50 s.
+  const auto dir = fresh_temp_dir("diverging-" + std::to_string(::getpid()));
+  std::string text =
+      read_file(fs::path(FQCHECK_TEST_DATA_DIR) / "cases" / "example_dimensional.toml");
+  const std::string from = "N_beta = 0.72048";
+  REQUIRE(text.find(from) != std::string::npos);
+  text.replace(text.find(from), from.size(), "N_beta = -1000.0");
+  std::ofstream(dir / "c.toml") << text;
+  const auto r = run_fqcheck("simulate '" + (dir / "c.toml").string() +
+                             "' --condition cruise --config basic --maneuver aileron-step:1 "
+                             "--duration 50 --csv '" +
+                             (dir / "c.csv").string() + "'");
+  INFO(r.out);
+  CHECK(r.status == 2);
+  CHECK_THAT(r.out, Catch::Contains("--duration") && Catch::Contains("diverges"));
+  CHECK_FALSE(fs::exists(dir / "c.csv"));
+  fs::remove_all(dir);
 }
 
 TEST_CASE("exceptions map to exit statuses and messages", "[cli][exit]") {

@@ -15,8 +15,11 @@
 //   step (renameat2 RENAME_EXCHANGE; where unsupported the old folder is renamed aside first
 //   and restored on failure), so a crash leaves the old set or the new one. Temporaries of
 //   runs whose PID is no longer alive are removed by the next write into that directory.
+#include <cstdint>
 #include <filesystem>
 #include <map>
+#include <memory>
+#include <ostream>
 #include <string>
 #include <string_view>
 
@@ -48,14 +51,37 @@ std::string unreplaceable_kind(const std::filesystem::path& path);
 
 // Writes `content` to `path` atomically (see above). Creates missing parent directories;
 // refuses an existing symlink/FIFO/device/socket/directory at `path`; removes stale
-// temporaries in the directory first. Throws std::runtime_error naming the path on failure;
-// its own temporary is removed on every error path and on SIGINT/SIGTERM/SIGHUP.
+// temporaries in the directory first. Throws fqcheck::IoError (core/error.hpp) naming the
+// path on failure; its own temporary is removed on every error path and on
+// SIGINT/SIGTERM/SIGHUP. (AtomicFileStream with one write.)
 void write_file_atomically(const std::filesystem::path& path, std::string_view content);
+
+// The streaming form of write_file_atomically, for outputs too large to build in memory: the
+// constructor checks and prepares as write_file_atomically does and opens `.NAME.tmp.PID`;
+// stream() writes into it through a 64 KiB buffer; finish() flushes, fsyncs and closes it and
+// returns its size in bytes; publish() (finishing first if needed) renames it over the target
+// and fsyncs the directory. Without publish() the temporary is removed on destruction, so an
+// exception between the two leaves the old target untouched. Errors: fqcheck::IoError.
+class AtomicFileStream {
+ public:
+  explicit AtomicFileStream(const std::filesystem::path& target);
+  ~AtomicFileStream();
+  AtomicFileStream(const AtomicFileStream&) = delete;
+  AtomicFileStream& operator=(const AtomicFileStream&) = delete;
+
+  std::ostream& stream();
+  std::uintmax_t finish();
+  void publish();
+
+ private:
+  struct State;
+  std::unique_ptr<State> state_;
+};
 
 // Publishes `files` (plain file names, each a safe name ending in ".md" or similar, no
 // directories) as the folder `dir`, replacing an existing folder of that name as a whole
 // (its old content is removed). `dir` must not be a symlink or a non-directory. Throws
-// std::runtime_error on I/O failure (the temporary folder is removed; the old folder stays)
+// fqcheck::IoError on I/O failure (the temporary folder is removed; the old folder stays)
 // and std::logic_error for a file name that is not a plain name inside `dir`.
 void publish_folder_atomically(const std::filesystem::path& dir,
                                const std::map<std::string, std::string>& files);
