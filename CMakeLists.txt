@@ -99,6 +99,19 @@ add_library(fqcheck::fqcheck ALIAS fqcheck_all)
 if(FQCHECK_CLI)
   add_executable(fqcheck app/main.cpp)
   target_link_libraries(fqcheck PRIVATE fqcheck::cli fqcheck_warnings)
+  # fqcheck(1), generated from the program's own help by help2man (scripts/make-man.sh), so
+  # that it cannot drift from the options; checked by a CTest (scripts/check-man.sh).
+  find_program(FQCHECK_HELP2MAN help2man)
+  if(FQCHECK_HELP2MAN)
+    add_custom_command(OUTPUT ${PROJECT_BINARY_DIR}/fqcheck.1
+      COMMAND ${PROJECT_SOURCE_DIR}/scripts/make-man.sh $<TARGET_FILE:fqcheck>
+              ${PROJECT_BINARY_DIR}/fqcheck.1
+      DEPENDS fqcheck ${PROJECT_SOURCE_DIR}/scripts/make-man.sh
+      COMMENT "Generating the fqcheck(1) man page" VERBATIM)
+    add_custom_target(fqcheck_man ALL DEPENDS ${PROJECT_BINARY_DIR}/fqcheck.1)
+  else()
+    message(STATUS "fqcheck: help2man not found, no man page (apt-get install help2man)")
+  endif()
 endif()
 
 if(FQCHECK_INSTALL)
@@ -130,6 +143,9 @@ if(FQCHECK_INSTALL)
   install(DIRECTORY criteria cases DESTINATION ${CMAKE_INSTALL_DATADIR}/fqcheck
           FILES_MATCHING PATTERN "*.toml")
   install(FILES LICENSE README.md CHANGELOG.md CITATION.cff DESTINATION ${CMAKE_INSTALL_DOCDIR})
+  if(TARGET fqcheck_man)
+    install(FILES ${PROJECT_BINARY_DIR}/fqcheck.1 DESTINATION ${CMAKE_INSTALL_MANDIR}/man1)
+  endif()
 
   set(FQCHECK_INSTALL_DATA_DIR ${CMAKE_INSTALL_DATADIR}/fqcheck)
   configure_package_config_file(cmake/fqcheckConfig.cmake.in

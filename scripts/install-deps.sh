@@ -5,7 +5,9 @@ set -euo pipefail
 packages=(cmake ninja-build g++ libeigen3-dev libboost-dev libfmt-dev catch2
           libtomlplusplus-dev libcli11-dev nlohmann-json3-dev
           python3 python3-jsonschema python3-numpy python3-pandas libxml2-utils
-          pkgconf)  # scripts/consumer-test.sh checks fqcheck.pc
+          pkgconf     # scripts/consumer-test.sh checks fqcheck.pc
+          help2man groff-base man-db  # the man page (scripts/make-man.sh, check-man.sh)
+          clang-format)  # the format check (scripts/check-format.sh)
 # Fuzzing and scripts/ubsan.sh: clang and the compiler-rt of the same version (libFuzzer,
 # sanitizer runtimes). With a clang++ on PATH, its major version picks libclang-rt-N-dev;
 # without one, Debian's default clang and the libclang-rt-dev that goes with it.
