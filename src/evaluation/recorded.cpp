@@ -391,9 +391,13 @@ std::vector<RecordedFit> fit_maneuvers(const Trace& raw, const RecordedOptions& 
     if (!f.attempted) continue;
     const auto start = std::chrono::steady_clock::now();
     std::string why;
-    const Trace w =
-        fit_window(unfiltered, segments[i], i + 1 < segments.size() ? &segments[i + 1] : nullptr,
-                   f.rudder_input, why);
+    // The next segment with an input of its own: a bank-and-release that follows (its
+    // release is this input's end, not a new excitation) does not end the window.
+    const fl::Segment* next = nullptr;
+    for (std::size_t j = i + 1; j < segments.size() && !next; ++j) {
+      if (segments[j].kind != ManeuverKind::bank_release) next = &segments[j];
+    }
+    const Trace w = fit_window(unfiltered, segments[i], next, f.rudder_input, why);
     if (w.size() == 0) {
       f.attempted = false;
       f.reason = why;

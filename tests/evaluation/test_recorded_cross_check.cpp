@@ -407,3 +407,33 @@ TEST_CASE("criteria basis equivalent_system is parsed and grades a simulated air
   }
   CHECK(modal >= 8);  // four modal requirements, per maneuver "linear_model" and aggregate
 }
+
+TEST_CASE(
+    "corpus 747 approach: a doublet followed by a bank-and-release is fitted over its whole "
+    "free response and recovers the Dutch roll",
+    "[evaluation][recorded][equivalent]") {
+  // tests/data/recorded-corpus/b747_fc2_approach_20hz: 20 Hz, noise and biases, an 8-deg
+  // rudder doublet that leaves the bank to the spiral (a bank-and-release segment follows
+  // it without a new input). Truth: the eigenvalues of the generator's own state space
+  // (b747_fc2_approach_20hz.truth.json, NASA CR-2144 derivatives): zeta_d 0.10645, omega_nd
+  // 0.74706 rad/s. The release is not a new excitation, so it must not end the fit window
+  // (it did: a 14-s window, under two Dutch-roll periods, and no Dutch-roll support).
+  const std::filesystem::path dir = testing::source_path("tests/data/recorded-corpus");
+  const auto desc = io::read_trace_description_file(dir / "b747_fc2_approach_20hz.toml");
+  const Trace trace = io::read_described_trace(desc, dir / "b747_fc2_approach_20hz.csv");
+  const auto a = evaluation::analyze_recorded(trace, "b747_fc2_approach_20hz.csv", nullptr, {});
+  const auto& segments = a.segmentation.segments;
+  REQUIRE(segments.size() >= 2);
+  REQUIRE(segments[0].kind == ManeuverKind::rudder_doublet);
+  REQUIRE(segments[1].kind == ManeuverKind::bank_release);
+  REQUIRE(a.fits.size() == segments.size());
+  const auto& fit = a.fits[0];
+  INFO(fit.summary.FullReport());
+  REQUIRE(fit.attempted);
+  CHECK(fit.window_end_s - segments[0].input_end_s > 2.0 * 8.4586);  // two periods after
+  const auto& m = fit.summary.modes;
+  REQUIRE(m.dutch_roll_damping_ratio.identifiable);
+  REQUIRE(m.dutch_roll_natural_frequency.identifiable);
+  CHECK(std::abs(m.dutch_roll_damping_ratio.value - 0.10645) <= 0.10 * 0.10645);
+  CHECK(std::abs(m.dutch_roll_natural_frequency.value - 0.74706) <= 0.05 * 0.74706);
+}
