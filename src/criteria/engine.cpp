@@ -776,7 +776,11 @@ std::vector<Verdict> grade(const Criteria& criteria, const GradingContext& conte
       out.push_back(std::move(v));
       continue;
     }
-    if (q.basis == GradingBasis::modes && model_source) {
+    // equivalent_system with a linear model at hand (a simulated airplane): the model's modes
+    // are the system itself; recorded data resolve it before grading (evaluation/recorded).
+    const bool on_modes =
+        q.basis == GradingBasis::modes || q.basis == GradingBasis::equivalent_system;
+    if (on_modes && model_source) {
       Verdict v = grade_one(criteria, q, context, {model_spec, model_source}, model, condition);
       v.basis = "modes";
       v.notes.insert(v.notes.begin(),
@@ -796,7 +800,7 @@ std::vector<Verdict> grade(const Criteria& criteria, const GradingContext& conte
         continue;
       }
       per.push_back(grade_one(criteria, q, context, m, caches[i], condition));
-      if (q.basis == GradingBasis::modes) {
+      if (on_modes) {
         per.back().basis = "time_history (modes unavailable)";
         per.back().notes.insert(per.back().notes.begin(),
                                 "basis = modes, but no linear model is available (recorded "

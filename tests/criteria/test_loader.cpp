@@ -236,10 +236,12 @@ TEST_CASE("loader: MIL-F-8785C tables by Level - Class and Category", "[loader]"
         nullptr);  // needs speed
   const auto* rs = find_requirement(c, "8785C-3.3.1.4");
   CHECK(std::holds_alternative<ThresholdRule>(rs->rule));
-  CHECK(rs->basis == GradingBasis::modes);
+  // The modal requirements: the linear model's modes, or on recorded data the fitted
+  // equivalent system's (criteria/criteria.hpp, docs/grading-basis.md).
+  CHECK(rs->basis == GradingBasis::equivalent_system);
   CHECK(rs->not_applicable_when_mode_absent);
   for (const char* id : {"8785C-3.3.1.1", "8785C-3.3.1.2", "8785C-3.3.1.3"})
-    CHECK(find_requirement(c, id)->basis == GradingBasis::modes);
+    CHECK(find_requirement(c, id)->basis == GradingBasis::equivalent_system);
   for (const char* id :
        {"8785C-3.3.2.2", "8785C-3.3.2.2.1", "8785C-3.3.2.3", "8785C-3.3.2.4", "8785C-3.3.2.4.1"})
     CHECK(find_requirement(c, id)->basis == GradingBasis::time_history);

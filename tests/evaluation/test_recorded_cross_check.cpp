@@ -143,23 +143,28 @@ kind = "aileron-pulse"
 start_s = 19.0
 )";
 
-// MIL-F-8785C with its modal requirements (basis = modes in the file: 3.3.1.1-3.3.1.4) named
-// basis = equivalent_system, from the file's text (the loader's parsing of the new basis).
-criteria::Criteria criteria_8785c_equivalent_system() {
+// MIL-F-8785C with its modal requirements (3.3.1.1-3.3.1.4, basis = equivalent_system in the
+// file) named `basis` instead, from the file's text (the loader's parsing of each basis).
+criteria::Criteria criteria_8785c_with_modal_basis(const std::string& basis) {
   std::ifstream in(testing::source_path("criteria/mil-f-8785c.toml"));
   std::stringstream ss;
   ss << in.rdbuf();
   std::string text = ss.str();
+  const std::string from = "\nbasis = \"equivalent_system\"", to = "\nbasis = \"" + basis + "\"";
   int replaced = 0;
-  for (std::size_t at = text.find("\nbasis = \"modes\""); at != std::string::npos;
-       at = text.find("\nbasis = \"modes\"", at)) {
-    text.replace(at, 16, "\nbasis = \"equivalent_system\"");
+  for (std::size_t at = text.find(from); at != std::string::npos;
+       at = text.find(from, at + to.size())) {
+    text.replace(at, from.size(), to);
     ++replaced;
   }
   REQUIRE(replaced == 4);
-  const auto path = std::filesystem::temp_directory_path() / "fqcheck-8785c-equivalent.toml";
+  const auto path = std::filesystem::temp_directory_path() / ("fqcheck-8785c-" + basis + ".toml");
   std::ofstream(path) << text;
   return criteria::load_criteria(path);
+}
+
+criteria::Criteria criteria_8785c_equivalent_system() {
+  return criteria_8785c_with_modal_basis("equivalent_system");
 }
 
 struct Recording {
@@ -379,8 +384,8 @@ TEST_CASE("no true airspeed: the fit is not attempted and the cross-checks say w
 
 TEST_CASE("criteria basis equivalent_system is parsed and grades a simulated airplane as modes",
           "[evaluation][recorded][equivalent]") {
-  const auto eq = criteria_8785c_equivalent_system();
-  const auto modes = criteria::load_criteria(testing::source_path("criteria/mil-f-8785c.toml"));
+  const auto eq = criteria::load_criteria(testing::source_path("criteria/mil-f-8785c.toml"));
+  const auto modes = criteria_8785c_with_modal_basis("modes");
   int n = 0;
   for (const auto& q : eq.requirements) n += q.basis == criteria::GradingBasis::equivalent_system;
   CHECK(n == 4);  // 3.3.1.1 - 3.3.1.4
