@@ -77,7 +77,7 @@ void set_uncertainty(Check& c, double u) {
 
 // The status of deciding checks with uncertainties: fail if one fails beyond its
 // uncertainty, else within uncertainty if one straddles its limit, else pass / fail nominal.
-void grade_with_uncertainty(LevelResult& out, const Check& primary_nominal) {
+void grade_with_uncertainty(LevelResult& out) {
   bool clear_fail = false, straddle = false;
   const Check* which = nullptr;
   for (const auto& c : out.checks) {
@@ -88,7 +88,6 @@ void grade_with_uncertainty(LevelResult& out, const Check& primary_nominal) {
       which = &c;
     }
   }
-  (void)primary_nominal;
   if (clear_fail || !straddle) return;
   out.status = VerdictStatus::indeterminate;
   out.within_uncertainty = true;
@@ -261,7 +260,7 @@ class Evaluator {
       const double u = m.value != 0.0 ? m.uncertainty * std::abs(v / m.value) : m.uncertainty;
       set_uncertainty(out.checks.back(), u);
       out.uncertainty = out.checks.back().uncertainty;
-      grade_with_uncertainty(out, out.checks.back());
+      grade_with_uncertainty(out);
     }
     out.notes = notes_;
     return out;
@@ -407,7 +406,7 @@ class Evaluator {
     out.limit_description =
         fmt::format("governing zeta_d = {} ({}); min omega_nd {} rad/s; {}", num(required),
                     required_text, num(lim->min_natural_frequency_rad_s), lim->source);
-    grade_with_uncertainty(out, *primary);
+    grade_with_uncertainty(out);
     if (out.within_uncertainty) {
       for (const auto& ch : out.checks) {
         if (ch.decides && ch.within_uncertainty) {
@@ -528,7 +527,7 @@ class Evaluator {
       const double u = m.value != 0.0 ? m.uncertainty * std::abs(y / m.value) : m.uncertainty;
       set_uncertainty(out.checks.back(), u);
       out.uncertainty = out.checks.back().uncertainty;
-      grade_with_uncertainty(out, out.checks.back());
+      grade_with_uncertainty(out);
     }
     out.notes = notes_;
     return out;

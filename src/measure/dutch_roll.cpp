@@ -25,6 +25,17 @@ double transient_peak_ratio_from_damping_ratio(double zeta) {
 
 namespace {
 
+// The columns of the "peak pairs" provenance table (clean and noise-aware readings alike).
+std::vector<std::string> peak_pair_columns(const std::string& unit) {
+  return {"pair",          "extremum_1",
+          "t1_s",          fmt::format("dx1_{}", unit),
+          "t2_s",          fmt::format("dx2_{}", unit),
+          "tpr",           "zeta",
+          "period_s",      "half_period_estimate",
+          "omega_n_rad_s", "zeta_omega_n_rad_s",
+          "used"};
+}
+
 DutchRollResult all_fail_reason(const std::string& why, const Provenance& p) {
   auto f = [&](std::string_view id, const char* unit) {
     return Measurement::indeterminate(std::string(id), unit, why, p);
@@ -138,13 +149,7 @@ DutchRollResult measure_impl(const Trace& trace, const DutchRollOptions& o) {
 
   ProvenanceTable table;
   table.name = "peak pairs";
-  table.columns = {"pair",          "extremum_1",
-                   "t1_s",          fmt::format("dx1_{}", s.unit),
-                   "t2_s",          fmt::format("dx2_{}", s.unit),
-                   "tpr",           "zeta",
-                   "period_s",      "half_period_estimate",
-                   "omega_n_rad_s", "zeta_omega_n_rad_s",
-                   "used"};
+  table.columns = peak_pair_columns(s.unit);
   bool any_half = false;
   const bool swings = o.amplitude == TprAmplitude::peak_to_peak_swing;
   if (swings && last - first < 2) {
@@ -742,13 +747,7 @@ DutchRollResult measure_noise_aware(const Trace& trace, const DutchRollOptions& 
   // The thesis's pair values for comparison (deviations about the fitted trend).
   ProvenanceTable pairs;
   pairs.name = "peak pairs";
-  pairs.columns = {"pair",          "extremum_1",
-                   "t1_s",          fmt::format("dx1_{}", s.unit),
-                   "t2_s",          fmt::format("dx2_{}", s.unit),
-                   "tpr",           "zeta",
-                   "period_s",      "half_period_estimate",
-                   "omega_n_rad_s", "zeta_omega_n_rad_s",
-                   "used"};
+  pairs.columns = peak_pair_columns(s.unit);
   double least_zeta = INFINITY;
   for (std::size_t i = 0; i + 1 < n; ++i) {
     const double d1 = run[i].value - trend[i], d2 = run[i + 1].value - trend[i + 1];
